@@ -31,6 +31,7 @@ libdieselsim_sources = files(
   'core/error.c',
   'core/extremum.c',
   'core/options.c',
+  'core/run_lock.c',
   'engine/engine.c',
   'physics/combustion.c',
   'physics/equilibrium.c',

@@ -283,8 +283,24 @@ START_TEST(surge_is_reported_and_can_end_the_run)
         ck_assert_int_eq(ds_engine_start(d.eng, DDC60_RATED_RPM), DS_OK);
         advance(&d, 1.0);
         ck_assert_double_eq(tv(d.tc, DS_TV_SURGE_TIME), 0.0);
+        /* Close every intake valve mid-run: valves are part of the model,
+         * fixed while started, so stop, change, start and restore the state
+         * saved before (the snapshot holds no wiring). */
+        size_t size;
+        ck_assert_int_eq(ds_engine_state_size(d.eng, &size), DS_OK);
+        void *snap = malloc(size);
+        ck_assert_int_eq(ds_engine_save_state(d.eng, snap, size), DS_OK);
+        ck_assert_int_eq(
+            ds_cylinder_set_port_enabled(ds_engine_cylinder(d.eng, 1), DS_PORT_INTAKE, 0),
+            DS_ERR_STATE);
+        ck_assert_int_eq(ds_engine_stop(d.eng), DS_OK);
         for (int k = 1; k <= 6; k++)
-            ds_cylinder_set_port_enabled(ds_engine_cylinder(d.eng, k), DS_PORT_INTAKE, 0);
+            ck_assert_int_eq(
+                ds_cylinder_set_port_enabled(ds_engine_cylinder(d.eng, k), DS_PORT_INTAKE, 0),
+                DS_OK);
+        ck_assert_int_eq(ds_engine_start(d.eng, DDC60_RATED_RPM), DS_OK);
+        ck_assert_int_eq(ds_engine_restore_state(d.eng, snap, size), DS_OK);
+        free(snap);
         if (limit) {
             ck_assert_int_eq(ds_turbocharger_set_surge_limit(d.tc, -1.0), DS_ERR_INVALID);
             ck_assert_int_eq(ds_turbocharger_set_surge_limit(d.tc, 0.02), DS_OK);

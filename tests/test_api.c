@@ -410,7 +410,7 @@ START_TEST(observer_can_stop_a_run)
     ds_cylinder *c = wired(&im, &em);
     int calls = 0;
     ds_cylinder_set_observer(c, stop_after, &calls);
-    ck_assert_int_eq(ds_cylinder_run_periodic(c, 1500, NULL, NULL), DS_ERR_STATE);
+    ck_assert_int_eq(ds_cylinder_run_periodic(c, 1500, NULL, NULL), DS_ERR_CALLBACK);
     ASSERT_MESSAGE_HAS(ds_cylinder_last_error(c), "observer");
     ck_assert_int_eq(calls, 50);
     ds_cylinder_set_observer(c, NULL, NULL);

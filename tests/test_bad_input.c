@@ -397,7 +397,11 @@ START_TEST(impossible_physics_ends_cleanly)
     ck_assert_int_eq(ds_cylinder_set_fuel(c, 1e-3), DS_OK);
     int rc = ds_cylinder_run_periodic(c, 3000.0, NULL, NULL);
     ck_assert_int_eq(rc, DS_ERR_PHYSICS);
-    ck_assert_ptr_nonnull(strstr(ds_cylinder_last_error(c), "physical range"));
+    /* the message names the component, its number and the quantity */
+    const char *msg = ds_cylinder_last_error(c);
+    ck_assert_msg(strstr(msg, "cylinder 1: ") != NULL && strstr(msg, " is outside ") != NULL &&
+                      (strstr(msg, "temperature") != NULL || strstr(msg, "mass") != NULL),
+                  "message: %s", msg);
     double t, p;
     ck_assert_int_eq(ds_cylinder_value(c, DS_CV_TEMPERATURE, &t), DS_OK);
     ck_assert_int_eq(ds_cylinder_value(c, DS_CV_PRESSURE, &p), DS_OK);

@@ -28,7 +28,7 @@ static const char small_map[] = "# hand-written test map\r\n"
 static ds_compressor_map *parse_ok(const char *text)
 {
     ds_compressor_map *m = NULL;
-    ds_error e;
+    ds_error e = {0};
     const int st = ds_compressor_map_parse_csv(text, &m, &e);
     ck_assert_msg(st == DS_OK, "parse failed: %s", e.message);
     ck_assert_ptr_nonnull(m);
@@ -189,7 +189,7 @@ START_TEST(test_monotonic)
     ds_compressor_map *m = parse_ok(small_map);
     check_monotonic(m, 130000, 3.0);
     ds_compressor_map_free(m);
-    ds_error e;
+    ds_error e = {0};
     ck_assert_int_eq(ds_compressor_map_builtin(&m, &e), DS_OK);
     check_monotonic(m, 130000, 4.5);
     ds_compressor_map_free(m);
@@ -199,7 +199,7 @@ END_TEST
 START_TEST(test_builtin_and_roundtrip)
 {
     ds_compressor_map *m = NULL;
-    ds_error e;
+    ds_error e = {0};
     ck_assert_int_eq(ds_compressor_map_builtin(&m, &e), DS_OK);
     double lo, hi;
     ds_compressor_map_speed_range(m, &lo, &hi);
@@ -260,7 +260,7 @@ START_TEST(test_shipped_csv)
     text[len] = '\0';
     ds_compressor_map *r = parse_ok(text);
     ds_compressor_map *m = NULL;
-    ds_error e;
+    ds_error e = {0};
     ck_assert_int_eq(ds_compressor_map_builtin(&m, &e), DS_OK);
     for (int i = 0; i <= 120; ++i)
         for (int j = 0; j <= 30; ++j) {
@@ -355,7 +355,7 @@ START_TEST(test_malformed)
     expect_refused(HDR "0,0.1,1.5,0.6\n0,0.2,1.4,0.7\n0,0.3,1.1,0.5\n" L2,
                    "line 2, column 'speed_corr_rpm'", "> 0");
     /* NULL arguments */
-    ds_error e;
+    ds_error e = {0};
     ck_assert_int_eq(ds_compressor_map_parse_csv(NULL, &m, &e), DS_ERR_NULL);
     ck_assert_ptr_null(m);
 }
@@ -370,7 +370,7 @@ START_TEST(test_parser_robust)
         memcpy(buf, base, cut);
         buf[cut] = '\0';
         ds_compressor_map *m = NULL;
-        ds_error e;
+        ds_error e = {0};
         const int st = ds_compressor_map_parse_csv(buf, &m, &e);
         ck_assert(st == DS_OK || st == DS_ERR_INVALID);
         ck_assert(st != DS_OK || m != NULL);
@@ -386,7 +386,7 @@ START_TEST(test_parser_robust)
             buf[pos] = (char)(1 + (seed >> 8) % 255);
         }
         ds_compressor_map *m = NULL;
-        ds_error e;
+        ds_error e = {0};
         const int st = ds_compressor_map_parse_csv(buf, &m, &e);
         ck_assert(st == DS_OK || st == DS_ERR_INVALID);
         if (st == DS_OK) {
@@ -473,7 +473,7 @@ START_TEST(test_rated_match)
     const double cp_a = 1011.0, g_a = 1.396;
     const double t03 = 900.0, p4 = 1.05e5, mdot_e = 0.59 + 0.0194;
     ds_compressor_map *m = NULL;
-    ds_error e;
+    ds_error e = {0};
     ck_assert_int_eq(ds_compressor_map_builtin(&m, &e), DS_OK);
     const double w_corr = mdot_a * sqrt(t01 / DS_TURBO_T_REF) / (p01 / DS_TURBO_P_REF);
     double lo = 1000.0, hi = 130000.0;

@@ -4,12 +4,15 @@
  *
  * Every function of libdieselsim returns a ::ds_status (0 = success,
  * negative = error) unless it is a pure query.  A failed call leaves the
- * handle usable and stores a message naming what was wrong, readable with
- * the handle's `_last_error()` function; queries that take a const handle
- * (the `_value`, `_cycle_value`, `_get_` and statistics functions) cannot
- * store one and return the status only (::DS_ERR_NULL, ::DS_ERR_STATE or
- * ::DS_ERR_UNKNOWN_NAME, each with one meaning).  The library never prints, aborts,
- * exits or changes process-wide state.
+ * handle usable and stores a message naming what was wrong, with the
+ * actual value and the bound it broke: in the handle (its `_last_error()`
+ * function, also for queries that take a const handle) and in the handle's
+ * context (ds_context_last_error()).  A successful call that changes the
+ * handle clears the handle's message; a successful query leaves it, so the
+ * message of a failed run can be read after querying the state it left.
+ * Creation functions, which have no handle yet, report to the context.
+ * The only call whose handle is NULL (::DS_ERR_NULL) stores no message.
+ * The library never prints, aborts, exits or changes process-wide state.
  *
  * Thread rule: a ::ds_context and every object created from it belong to
  * one thread at a time; objects of different contexts may be used
@@ -45,7 +48,7 @@ extern "C" {
 /** Major version (the soname's number). */
 #define DS_VERSION_MAJOR 0
 /** Minor version. */
-#define DS_VERSION_MINOR 1
+#define DS_VERSION_MINOR 2
 /** Patch version. */
 #define DS_VERSION_PATCH 0
 /** Single comparable number: major*10000 + minor*100 + patch. */
@@ -75,7 +78,8 @@ typedef enum ds_status {
     DS_ERR_CALLBACK = -11,      /**< a caller's callback asked to stop or failed */
     DS_ERR_STALL = -12,         /**< the engine slowed below its stall speed */
     DS_ERR_OVERSPEED = -13,     /**< the engine ran above its overspeed limit */
-    DS_ERR_SURGE = -14 /**< a turbocharger stayed in compressor surge beyond its limit */
+    DS_ERR_SURGE = -14,      /**< a turbocharger stayed in compressor surge beyond its limit */
+    DS_ERR_INTERRUPTED = -15 /**< ds_engine_interrupt() stopped the call (since 0.2) */
 } ds_status;
 
 /**
@@ -124,8 +128,10 @@ DS_API void ds_context_free(ds_context *ctx);
 DS_API int ds_context_set_log_handler(ds_context *ctx, ds_log_fn fn, int max_level,
                                       void *user_data);
 
-/** Message of the last failed call made with this context (empty string
- * if none); owned by the context, valid until its next failing call. */
+/** Message of the last failed call made with this context or any object
+ * created from it (empty string if none; a successful call on the context
+ * itself, such as creating an object, clears it); owned by the context,
+ * valid until the next call made with it. */
 DS_API const char *ds_context_last_error(const ds_context *ctx);
 
 #ifdef __cplusplus

@@ -120,41 +120,46 @@ typedef enum ds_port {
 
 /**
  * Connect a port's valves to a manifold (referenced; replaces any previous
- * connection).  Both ports must be connected before a run.
+ * connection).  Both ports must be connected before a run.  Not allowed
+ * while the cylinder is part of a started engine (engine.h, run-state rule).
  * @param cyl       the cylinder.
  * @param port      a ::ds_port.
  * @param manifold  the manifold.
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID (@p port).
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID (@p port) or
+ *         ::DS_ERR_STATE (part of a started engine).
  */
 DS_API int ds_cylinder_connect(ds_cylinder *cyl, int port, ds_manifold *manifold);
 
 /**
- * Enable or deactivate a port's valves.
+ * Enable or deactivate a port's valves.  Not allowed while the cylinder is
+ * part of a started engine.
  * @param cyl      the cylinder.
  * @param port     a ::ds_port.
  * @param enabled  1 (default): valves follow their lift; 0: held shut.
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE.
  */
 DS_API int ds_cylinder_set_port_enabled(ds_cylinder *cyl, int port, int enabled);
 
 /**
  * Replace a port's flow-coefficient table (linear between points, held
  * beyond the last; the default is the built-in table of
- * docs/physics/valves.md).  The arrays are copied.
+ * docs/physics/valves.md).  The arrays are copied.  Not allowed while the
+ * cylinder is part of a started engine.
  * @param cyl       the cylinder.
  * @param port      a ::ds_port.
  * @param n         number of points (2..16).
  * @param l_over_d  @p n valve lifts over seat diameter [-] (0..2, strictly
  *                  increasing).
  * @param cf        @p n flow coefficients referred to the seat area [-] (0..1).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE.
  */
 DS_API int ds_cylinder_set_flow_coefficients(ds_cylinder *cyl, int port, int n,
                                              const double *l_over_d, const double *cf);
 
 /**
  * Set the fuel injected per cycle; latched at the next start of injection.
- * A governor set with ds_engine_set_governor() overrides it.
+ * A governor set with ds_engine_set_governor() overrides it.  Allowed
+ * during a run.
  * @param cyl             the cylinder.
  * @param mass_per_cycle  [kg] (0..1e-3; default 0, motored).
  * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
@@ -194,15 +199,15 @@ DS_API int ds_run_options_init(ds_run_options *opts, size_t size);
  * Per-step observer: called after every accepted integration step with the
  * cylinder-local crank angle [deg, 0..720) and the time [s] since the run
  * began.  Read instantaneous values with ds_cylinder_value().  Return 0 to
- * go on, nonzero to stop the run (it then returns ::DS_ERR_STATE with the
- * message "stopped by observer").
+ * go on, nonzero to stop the run (it then returns ::DS_ERR_CALLBACK, the
+ * status of every callback that asks to stop; before 0.2 ::DS_ERR_STATE).
  */
 typedef int (*ds_cylinder_observer_fn)(const ds_cylinder *cyl, double crank_deg, double time,
                                        void *user_data);
 
 /**
  * Install the per-step observer (replaces the previous one); it is called
- * in ds_cylinder_run_periodic() and in engine runs.
+ * in ds_cylinder_run_periodic() and in engine runs.  Allowed during a run.
  * @param cyl        the cylinder.
  * @param fn         the observer (see ::ds_cylinder_observer_fn); NULL removes it.
  * @param user_data  passed to @p fn unchanged; may be NULL.
@@ -221,10 +226,12 @@ DS_API int ds_cylinder_set_observer(ds_cylinder *cyl, ds_cylinder_observer_fn fn
  * @param opts             integration settings; NULL for the defaults of
  *                         ds_run_options_init().
  * @param[out] cycles_run  receives the number of cycles computed; may be NULL.
+ * Not allowed while the cylinder is part of a started engine.
  * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID, ::DS_ERR_VERSION,
  *         ::DS_ERR_UNKNOWN_NAME (stepper), ::DS_ERR_STATE (a port not
- *         connected, or stopped by the observer), ::DS_ERR_NOMEM,
- *         ::DS_ERR_SOLVER, ::DS_ERR_NONFINITE, ::DS_ERR_PHYSICS or
+ *         connected, or part of a started engine), ::DS_ERR_NOMEM,
+ *         ::DS_ERR_SOLVER, ::DS_ERR_NONFINITE, ::DS_ERR_PHYSICS,
+ *         ::DS_ERR_CALLBACK (stopped by the observer) or
  *         ::DS_ERR_NOT_CONVERGED.
  */
 DS_API int ds_cylinder_run_periodic(ds_cylinder *cyl, double speed_rpm,

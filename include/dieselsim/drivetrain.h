@@ -42,16 +42,19 @@ DS_API int ds_drivetrain_new(ds_drivetrain **out, ds_context *ctx, double engine
 DS_API void ds_drivetrain_free(ds_drivetrain *dt);
 
 /**
- * Change the engine inertia.
+ * Change the engine inertia (a property of the engine: not allowed while
+ * the drivetrain is part of a started engine).
  * @param dt       the drivetrain.
  * @param inertia  I_e [kg m^2] (0 < I_e <= 1e4).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE.
  */
 DS_API int ds_drivetrain_set_engine_inertia(ds_drivetrain *dt, double inertia);
 
 /**
  * Load inertia given directly at the crankshaft, e.g. a dynamometer;
- * replaces a vehicle set with ds_drivetrain_set_vehicle().
+ * replaces a vehicle set with ds_drivetrain_set_vehicle().  Allowed during a
+ * run (a clutch closing, a changed dynamometer): effective at the next
+ * advance call.
  * @param dt       the drivetrain.
  * @param inertia  I_L [kg m^2] (0..1e6; default 0).
  * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
@@ -61,7 +64,7 @@ DS_API int ds_drivetrain_set_load_inertia(ds_drivetrain *dt, double inertia);
 /**
  * Derive the load inertia from a vehicle (Eq. 5); replaces a load inertia
  * set with ds_drivetrain_set_load_inertia().  The gear ratios come from
- * ds_drivetrain_set_gears() (default 1, 1, 1).
+ * ds_drivetrain_set_gears() (default 1, 1, 1).  Allowed during a run.
  * @param dt             the drivetrain.
  * @param mass           vehicle mass M_v [kg] (0..1e6).
  * @param tire_radius    tire rolling radius r_t [m] (0.05..3).
@@ -102,7 +105,7 @@ DS_API int ds_drivetrain_get_engine_inertia(const ds_drivetrain *dt, double *ine
 
 /**
  * Constant load torque (the default load, 0); replaces a schedule or a
- * callback.
+ * callback.  Allowed during a run, as are the other two load setters.
  * @param dt      the drivetrain.
  * @param torque  T_L [N m] (-1e6..1e6; negative drives the engine).
  * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.

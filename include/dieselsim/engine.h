@@ -14,6 +14,23 @@
  * ds_engine_set_firing_order(), ds_engine_set_drivetrain(),
  * ds_engine_start(), then ds_engine_advance_time() (co-simulation) or
  * ds_engine_advance_angle() in a loop, reading speed and torque in between.
+ *
+ * Run-state rule: from ds_engine_start() until ds_engine_stop() or
+ * ds_engine_free(), the cylinders, manifolds, turbochargers, wastegates,
+ * governor and drivetrain of the engine are part of its running system.
+ * What shapes that system is then refused with ::DS_ERR_STATE: connecting
+ * ports, enabling or deactivating valves, flow-coefficient tables, plenum
+ * volumes and states, compressor maps, the engine inertia, governor modes
+ * and limit curves, wastegate actuators, adding components, run options,
+ * and running one of the cylinders on its own.  The inputs a host changes
+ * over time stay allowed and take effect at the next advance call: fuel,
+ * load torque, schedules and callbacks, gears, vehicle and load inertia,
+ * the governor set point, the wastegate opening, prescribed manifold
+ * states, plenum walls, stall, overspeed and surge limits, samplers,
+ * observers and CSV recording.  Freeing a handle only drops the caller's
+ * reference: the engine keeps its own, so the run is never affected.  A
+ * component belongs to at most one started engine (a prescribed manifold
+ * may be read by several).
  */
 #ifndef DIESELSIM_ENGINE_H
 #define DIESELSIM_ENGINE_H
@@ -162,23 +179,51 @@ DS_API int ds_engine_set_overspeed(ds_engine *eng, double rpm);
 
 /**
  * Validate the wiring and set the initial state at reference angle 0 and
- * speed @p speed_rpm [rpm] (10..20000).  Cylinders whose cycle has begun
- * before the start motor until their first complete cycle.  May be called
- * again to restart.
+ * speed @p speed_rpm [rpm] (10..20000); the components become part of the
+ * run (see the run-state rule in the file doc).  Cylinders whose cycle has
+ * begun before the start motor until their first complete cycle.  May be
+ * called again to restart.
  * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID, ::DS_ERR_STATE (no
  *         cylinders or drivetrain, a port not connected, a plenum without
- *         volume), ::DS_ERR_NOMEM, or an error of the initial evaluation
- *         (::DS_ERR_SOLVER, ::DS_ERR_NONFINITE, ::DS_ERR_PHYSICS, ...).
+ *         volume, a component part of another started engine),
+ *         ::DS_ERR_NOMEM, or an error of the initial evaluation
+ *         (::DS_ERR_NONFINITE, ::DS_ERR_PHYSICS, ::DS_ERR_CALLBACK).
  */
 DS_API int ds_engine_start(ds_engine *eng, double speed_rpm);
 
+/**
+ * End the run: the components are released (they may be rewired, changed
+ * or run on their own again); values and snapshots need a new
+ * ds_engine_start().  A no-op on an engine that is not started.  (Since 0.2.)
+ * @param eng  the engine.
+ * @return ::DS_OK or ::DS_ERR_NULL.
+ */
+DS_API int ds_engine_stop(ds_engine *eng);
+
+/**
+ * Ask a running ds_engine_advance_time() or ds_engine_advance_angle() to
+ * return at its next integration step with ::DS_ERR_INTERRUPTED; the state
+ * is that of the last accepted step and every value stays readable, and the
+ * next advance call goes on from there.  The one function that may be
+ * called from another thread while the engine's thread is inside a call
+ * (e.g. a watchdog or a user interface); the engine must stay alive until
+ * both return.  A request made while no call runs makes the next advance
+ * call return before its first step; a request is consumed by the call it
+ * stops.  (Since 0.2.)
+ * @param eng  the engine.
+ * @return ::DS_OK or ::DS_ERR_NULL.
+ */
+DS_API int ds_engine_interrupt(ds_engine *eng);
+
 /** Advance by @p dt [s] (1e-9..1e5): the co-simulation step.  Ends exactly
  * at the new time.
- * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID, ::DS_ERR_STATE (not
- *         started, or stopped by a cylinder observer), or the error that
- *         ended the run: ::DS_ERR_SOLVER, ::DS_ERR_NONFINITE,
- *         ::DS_ERR_PHYSICS, ::DS_ERR_CALLBACK (a sampler, load or fuel
- *         callback), ::DS_ERR_STALL. */
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID (@p dt), ::DS_ERR_STATE
+ *         (not started), or the error that ended the run with the last good
+ *         state kept: ::DS_ERR_SOLVER, ::DS_ERR_NONFINITE, ::DS_ERR_PHYSICS
+ *         (the message names the component and the quantity),
+ *         ::DS_ERR_CALLBACK (a sampler, observer, load, fuel or governor
+ *         callback asked to stop), ::DS_ERR_STALL, ::DS_ERR_OVERSPEED,
+ *         ::DS_ERR_SURGE, ::DS_ERR_INTERRUPTED. */
 DS_API int ds_engine_advance_time(ds_engine *eng, double dt);
 
 /** Advance by @p deg [deg] (1e-6..1e9) of reference crank angle.

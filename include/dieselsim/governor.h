@@ -50,7 +50,8 @@ DS_API void ds_governor_free(ds_governor *gov);
  * Constant fuel (the default mode, 0).
  * @param gov   the governor.
  * @param fuel  per cylinder per cycle [kg] (0..1e-3).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE (part of a started engine:
+ * modes and limits are fixed for a run).
  */
 DS_API int ds_governor_set_constant(ds_governor *gov, double fuel);
 
@@ -60,7 +61,8 @@ DS_API int ds_governor_set_constant(ds_governor *gov, double fuel);
  * @param t_step    time of the step since the run began [s] (0..1e6).
  * @param fuel_min  fuel before @p t_step [kg] (0..1e-3).
  * @param fuel_max  fuel from @p t_step on [kg] (0..1e-3).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE (part of a started engine:
+ * modes and limits are fixed for a run).
  */
 DS_API int ds_governor_set_step(ds_governor *gov, double t_step, double fuel_min,
                                 double fuel_max);
@@ -73,7 +75,8 @@ DS_API int ds_governor_set_step(ds_governor *gov, double t_step, double fuel_min
  * @param duration  length of the ramp [s] (0 < duration <= 1e6).
  * @param fuel_min  fuel before the ramp [kg] (0..1e-3).
  * @param fuel_max  fuel after the ramp [kg] (0..1e-3).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE (part of a started engine:
+ * modes and limits are fixed for a run).
  */
 DS_API int ds_governor_set_ramp(ds_governor *gov, double t_start, double duration,
                                 double fuel_min, double fuel_max);
@@ -90,7 +93,8 @@ DS_API int ds_governor_set_ramp(ds_governor *gov, double t_start, double duratio
  * @param n         number of coefficients (1..8).
  * @param coeff     @p n finite coefficients (copied); they must give
  *                  P(1) = 1 within 1e-9 and 0 <= P <= 1.05 on [0, 1].
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE (part of a started engine:
+ * modes and limits are fixed for a run).
  */
 DS_API int ds_governor_set_polynomial(ds_governor *gov, double t_start, double duration,
                                       double fuel_min, double fuel_max, int n,
@@ -106,7 +110,8 @@ DS_API int ds_governor_set_polynomial(ds_governor *gov, double t_start, double d
  * @param kp            proportional gain [kg/rpm] (0..1e-4).
  * @param ki            integral gain [kg/(rpm s)] (0..1e-3).
  * @param bias          fuel at zero error and zero integral [kg] (0..1e-3).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE (part of a started engine:
+ * modes and limits are fixed for a run).
  */
 DS_API int ds_governor_set_pi(ds_governor *gov, double setpoint_rpm, double kp, double ki,
                               double bias);
@@ -126,7 +131,8 @@ DS_API int ds_governor_set_setpoint(ds_governor *gov, double setpoint_rpm);
  * @param fn         the callback (see ::ds_fuel_fn); must not be NULL
  *                   (return to a fixed fuel with ds_governor_set_constant()).
  * @param user_data  passed to @p fn unchanged; may be NULL.
- * @return ::DS_OK or ::DS_ERR_NULL.
+ * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_STATE (part of a started engine: modes and limits
+ * are fixed for a run).
  */
 DS_API int ds_governor_set_callback(ds_governor *gov, ds_fuel_fn fn, void *user_data);
 
@@ -137,14 +143,16 @@ DS_API int ds_governor_set_callback(ds_governor *gov, ds_fuel_fn fn, void *user_
  * @param n     number of points (2..64); 0 removes the limit.
  * @param rpm   @p n speeds [rpm] (0..20000, strictly increasing).
  * @param fuel  @p n fuel limits per cylinder per cycle [kg] (0..1e-3 each).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE (part of a started engine:
+ * modes and limits are fixed for a run).
  */
 DS_API int ds_governor_set_full_load(ds_governor *gov, int n, const double *rpm,
                                      const double *fuel);
 
 /** Set the DDC Series 60 full-load fuel curve (1200..2100 rpm, 182 mg at
  * 2100 rpm; docs/physics/governor.md) as ds_governor_set_full_load().
- * @return ::DS_OK or ::DS_ERR_NULL. */
+ * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_STATE (part of a started engine: modes and limits
+ * are fixed for a run). */
 DS_API int ds_governor_set_full_load_ddc60(ds_governor *gov);
 
 /**
@@ -156,7 +164,8 @@ DS_API int ds_governor_set_full_load_ddc60(ds_governor *gov);
  * @param gov         the governor.
  * @param rated_rpm   rated speed [rpm] (100..20000); 0 removes the cut-off.
  * @param cutoff_rpm  speed of zero fuel [rpm] (> @p rated_rpm, <= 20000).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE (part of a started engine:
+ * modes and limits are fixed for a run).
  */
 DS_API int ds_governor_set_droop(ds_governor *gov, double rated_rpm, double cutoff_rpm);
 
@@ -170,7 +179,8 @@ DS_API int ds_governor_set_droop(ds_governor *gov, double rated_rpm, double cuto
  * @param displacement           displaced volume of one cylinder [m^3] (1e-5..0.1).
  * @param intake                 the intake manifold (referenced); NULL removes
  *                               the limiter (the other arguments are then ignored).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE (part of a started engine:
+ * modes and limits are fixed for a run).
  */
 DS_API int ds_governor_set_smoke_limit(ds_governor *gov, double min_afr,
                                        double volumetric_efficiency, double displacement,

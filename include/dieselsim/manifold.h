@@ -51,31 +51,35 @@ DS_API int ds_manifold_new(ds_manifold **out, ds_context *ctx, int kind, double 
 DS_API void ds_manifold_free(ds_manifold *m);
 
 /**
- * Set the prescribed state, or a plenum's initial state for the next
- * ds_engine_start() (a running plenum's state is unchanged).  On error the
- * state is unchanged.
+ * Set the prescribed state (a boundary condition: allowed during a run,
+ * effective at the next advance call), or a plenum's initial state for the
+ * next ds_engine_start() (refused while the plenum is part of a started
+ * engine: its state is integrated).  On error the state is unchanged.
  * @param m            the manifold.
  * @param pressure     [Pa] (1e3..1e8).
  * @param temperature  [K] (200..3000).
  * @param burned_far   burned-fuel/air mass ratio [-] (0..0.2).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE (a
+ *         plenum of a started engine).
  */
 DS_API int ds_manifold_set_state(ds_manifold *m, double pressure, double temperature,
                                  double burned_far);
 
 /**
  * Set the volume of a plenum.  No default: ds_engine_start() fails with
- * ::DS_ERR_STATE for a plenum without one.
+ * ::DS_ERR_STATE for a plenum without one.  Not allowed while the manifold
+ * is part of a started engine.
  * @param m       the manifold; must be a ::DS_MANIFOLD_PLENUM.
  * @param volume  [m^3] (1e-6..10).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID (out of range, or a
- *         prescribed manifold).
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID (out of range, or a
+ *         prescribed manifold) or ::DS_ERR_STATE (part of a started engine).
  */
 DS_API int ds_manifold_set_volume(ds_manifold *m, double volume);
 
 /**
  * Wall heat loss of a plenum: heat into the gas
  * Q = @p conductance x (@p wall_temperature - T).  Default none (conductance 0).
+ * A boundary condition: allowed during a run.
  * @param m                 the manifold; must be a ::DS_MANIFOLD_PLENUM.
  * @param conductance       [W/K] (0..1e6; 0 = adiabatic).
  * @param wall_temperature  [K] (200..2000).

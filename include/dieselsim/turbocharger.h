@@ -74,7 +74,8 @@ DS_API void ds_turbocharger_free(ds_turbocharger *tc);
  * map stays and the message names the line and column.
  * @param tc    the turbocharger.
  * @param text  the map, NUL-terminated (format in docs/physics/turbocharger.md).
- * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_NOMEM.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID, ::DS_ERR_NOMEM or ::DS_ERR_STATE (part of a
+ * started engine).
  */
 DS_API int ds_turbocharger_set_compressor_map(ds_turbocharger *tc, const char *text);
 
@@ -83,7 +84,8 @@ DS_API int ds_turbocharger_set_compressor_map(ds_turbocharger *tc, const char *t
  * @param tc    the turbocharger.
  * @param path  the file (at most 4 MiB).
  * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID (cannot be opened, too
- *         large, or a parse error) or ::DS_ERR_NOMEM.
+ *         large, or a parse error), ::DS_ERR_NOMEM or ::DS_ERR_STATE (part of a started
+ * engine).
  */
 DS_API int ds_turbocharger_load_compressor_map(ds_turbocharger *tc, const char *path);
 
@@ -101,7 +103,8 @@ typedef enum ds_turbo_port {
  * @param tc    the turbocharger.
  * @param port  a ::ds_turbo_port.
  * @param m     the manifold.
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID (@p port).
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID (@p port) or ::DS_ERR_STATE (part of a
+ * started engine).
  */
 DS_API int ds_turbocharger_connect(ds_turbocharger *tc, int port, ds_manifold *m);
 

@@ -45,7 +45,8 @@ typedef enum ds_wastegate_port_id {
  * @param wg    the wastegate.
  * @param port  a ::ds_wastegate_port_id.
  * @param m     the manifold.
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID (@p port).
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID (@p port) or ::DS_ERR_STATE (part of a
+ * started engine).
  */
 DS_API int ds_wastegate_connect(ds_wastegate *wg, int port, ds_manifold *m);
 
@@ -57,7 +58,8 @@ DS_API int ds_wastegate_connect(ds_wastegate *wg, int port, ds_manifold *m);
  *                       intake manifold (referenced).
  * @param open_pressure  pressure at which it starts to open [Pa] (1e4..1e7).
  * @param span           pressure rise from closed to fully open [Pa] (0 < span <= 1e7).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID or ::DS_ERR_STATE (part of a started
+ * engine).
  */
 DS_API int ds_wastegate_set_actuator(ds_wastegate *wg, ds_manifold *sense, double open_pressure,
                                      double span);

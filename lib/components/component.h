@@ -14,12 +14,24 @@
 
 #include "core/error.h"
 
+/* What a derivatives() call found outside its physical range when it
+ * returned DS_RHS_RETRY or DS_RHS_FATAL, for the message of a run that
+ * then fails (DS_ERR_PHYSICS, DS_ERR_NONFINITE).  Static strings. */
+typedef struct ds_range_report {
+    const char *quantity; /* e.g. "gas temperature" */
+    const char *unit;     /* e.g. "K" */
+    double value, lo, hi;
+} ds_range_report;
+
 /* Signals shared by all components during one derivative evaluation. */
 typedef struct ds_signals {
     double theta; /* reference crank angle [rad] (cylinder 1: 0 = intake TDC) */
     double time;  /* [s] since the run began */
     double omega; /* crankshaft speed [rad/s] */
     double alpha; /* crankshaft angular acceleration [rad/s^2] */
+    /* Where a failing derivatives() call says what left its range (NULL
+     * outside the solver's evaluations). */
+    ds_range_report *range;
 } ds_signals;
 
 /* Return codes of derivatives(): 0 ok; DS_RHS_RETRY asks the solver for a
@@ -27,6 +39,16 @@ typedef struct ds_signals {
  * DS_RHS_FATAL stops the run (non-finite values). */
 #define DS_RHS_RETRY 1025
 #define DS_RHS_FATAL (-1)
+
+/* Reports value outside [lo, hi] (or not finite) in s->range and returns
+ * DS_RHS_RETRY, or DS_RHS_FATAL when value is not finite. */
+static inline int ds_out_of_range(const ds_signals *s, const char *quantity, const char *unit,
+                                  double value, double lo, double hi)
+{
+    if (s->range != NULL)
+        *s->range = (ds_range_report){quantity, unit, value, lo, hi};
+    return isfinite(value) ? DS_RHS_RETRY : DS_RHS_FATAL;
+}
 
 typedef struct ds_component_ops {
     const char *kind;

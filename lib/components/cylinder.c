@@ -3,6 +3,8 @@
  * Assanis 1997).  Equations: docs/physics/cylinder.md. */
 #include "cylinder.h"
 
+#include "core/run_lock.h"
+
 #include "core/context.h"
 #include "core/extremum.h"
 #include "core/options.h"
@@ -61,6 +63,7 @@ struct ds_cylinder {
     int refs;
     ds_context *ctx;
     ds_error err;
+    ds_run_lock lock; /* held while part of a started engine */
     ds_cylinder_options opts;
     ds_crank crank;
     ds_valve valve[2];
@@ -207,8 +210,12 @@ static int evaluate(ds_cylinder *c, const ds_signals *s, const double *y, double
      * hair below, which is not a physical excursion. */
     if (mfb < 0.0 && mfb > -1e-4 * m)
         mfb = 0.0;
-    if (!(m > 0.0) || !(mfb >= 0.0) || !(mfb < m) || !(T > 150.0 && T < 5000.0))
-        return isfinite(m) && isfinite(mfb) && isfinite(T) ? DS_RHS_RETRY : DS_RHS_FATAL;
+    if (!(m > 0.0))
+        return ds_out_of_range(s, "gas mass", "kg", m, 0.0, INFINITY);
+    if (!(mfb >= 0.0) || !(mfb < m))
+        return ds_out_of_range(s, "burned-fuel mass", "kg", mfb, 0.0, m);
+    if (!(T > 150.0 && T < 5000.0))
+        return ds_out_of_range(s, "gas temperature", "K", T, 150.0, 5000.0);
     const double omega = s->omega;
     const double local = wrap(s->theta + c->phase);
     ds_crank_state k;
@@ -638,7 +645,9 @@ static int op_accept_step(void *self, const ds_signals *s, const double *y)
     ds_extremum_push(&q->pk_p, local, c->now.p);
     ds_extremum_push(&q->pk_t, local, c->now.T);
     if (c->observer != NULL && c->observer(c, local / DEG, s->time, c->observer_user) != 0)
-        return ds_fail(&c->err, DS_ERR_STATE, "stopped by observer");
+        return ds_fail(&c->err, DS_ERR_CALLBACK,
+                       "the observer asked to stop at cylinder crank angle %.3f deg",
+                       local / DEG);
     return DS_OK;
 }
 
@@ -913,6 +922,7 @@ int ds_cylinder_new(ds_cylinder **out, ds_context *ctx, const ds_cylinder_option
     if (c == NULL)
         return ds_fail(&ctx->err, DS_ERR_NOMEM, "out of memory for a cylinder");
     c->refs = 1;
+    ds_error_init(&c->err, &ctx->err);
     c->ctx = ctx;
     ds_context_ref(ctx);
     c->opts = full;
@@ -948,10 +958,15 @@ ds_error *ds_cylinder_error(ds_cylinder *c)
 
 int ds_cylinder_get_options(const ds_cylinder *c, ds_cylinder_options *out)
 {
-    if (c == NULL || out == NULL)
+    if (c == NULL)
         return DS_ERR_NULL;
+    if (out == NULL)
+        return ds_fail_query(&c->err, DS_ERR_NULL, "out is NULL");
     if (out->size < OPTIONS_SIZE_0_1)
-        return DS_ERR_VERSION;
+        return ds_fail_query(&c->err, DS_ERR_VERSION,
+                             "out->size = %zu is smaller than the first released "
+                             "ds_cylinder_options (%zu bytes)",
+                             out->size, (size_t)OPTIONS_SIZE_0_1);
     ds_options_export(out, out->size, &c->opts, sizeof c->opts);
     return DS_OK;
 }
@@ -967,6 +982,9 @@ int ds_cylinder_connect(ds_cylinder *c, int port, ds_manifold *m)
 {
     if (c == NULL)
         return DS_ERR_NULL;
+    int lock_rc = ds_run_lock_refuse(&c->err, &c->lock, "ds_cylinder_connect()", "cylinder");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     int rc = check_port(c, port);
     if (rc != DS_OK)
         return rc;
@@ -984,6 +1002,10 @@ int ds_cylinder_set_port_enabled(ds_cylinder *c, int port, int enabled)
 {
     if (c == NULL)
         return DS_ERR_NULL;
+    int lock_rc =
+        ds_run_lock_refuse(&c->err, &c->lock, "ds_cylinder_set_port_enabled()", "cylinder");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     int rc = check_port(c, port);
     if (rc != DS_OK)
         return rc;
@@ -998,6 +1020,10 @@ int ds_cylinder_set_flow_coefficients(ds_cylinder *c, int port, int n, const dou
 {
     if (c == NULL)
         return DS_ERR_NULL;
+    int lock_rc = ds_run_lock_refuse(&c->err, &c->lock, "ds_cylinder_set_flow_coefficients()",
+                                     "cylinder");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     int rc = check_port(c, port);
     if (rc != DS_OK)
         return rc;
@@ -1036,8 +1062,10 @@ int ds_cylinder_set_fuel(ds_cylinder *c, double mass)
 
 int ds_cylinder_get_fuel(const ds_cylinder *c, double *mass)
 {
-    if (c == NULL || mass == NULL)
+    if (c == NULL)
         return DS_ERR_NULL;
+    if (mass == NULL)
+        return ds_fail_query(&c->err, DS_ERR_NULL, "mass is NULL");
     *mass = c->fuel_command;
     return DS_OK;
 }
@@ -1126,20 +1154,26 @@ const char *ds_cycle_quantity_unit(int q)
 
 int ds_cylinder_cycle_value(const ds_cylinder *c, int q, double *out)
 {
-    if (c == NULL || out == NULL)
+    if (c == NULL)
         return DS_ERR_NULL;
+    if (out == NULL)
+        return ds_fail_query(&c->err, DS_ERR_NULL, "out is NULL");
     if (q < 0 || q >= DS_CYCLE_QUANTITY_COUNT)
-        return DS_ERR_UNKNOWN_NAME;
+        return ds_fail_query(&c->err, DS_ERR_UNKNOWN_NAME,
+                             "q = %d is not a ds_cycle_quantity (0..%d)", q,
+                             DS_CYCLE_QUANTITY_COUNT - 1);
     if (!c->have_result)
-        return DS_ERR_STATE;
+        return ds_fail_query(&c->err, DS_ERR_STATE, "no cycle of this cylinder has completed");
     *out = c->result[q];
     return DS_OK;
 }
 
 int ds_cylinder_value(const ds_cylinder *c, int id, double *out)
 {
-    if (c == NULL || out == NULL)
+    if (c == NULL)
         return DS_ERR_NULL;
+    if (out == NULL)
+        return ds_fail_query(&c->err, DS_ERR_NULL, "out is NULL");
     const cyl_out *n = &c->now;
     double v[DS_CV_VALUE_COUNT] = {n->p,
                                    n->T,
@@ -1155,7 +1189,9 @@ int ds_cylinder_value(const ds_cylinder *c, int id, double *out)
                                    n->m * n->u,
                                    n->fuel_total};
     if (id < 0 || id >= DS_CV_VALUE_COUNT)
-        return DS_ERR_UNKNOWN_NAME;
+        return ds_fail_query(&c->err, DS_ERR_UNKNOWN_NAME,
+                             "id = %d is not a ds_cylinder_value_id (0..%d)", id,
+                             DS_CV_VALUE_COUNT - 1);
     *out = v[id];
     return DS_OK;
 }
@@ -1170,12 +1206,16 @@ void ds_cylinder_set_run_stats(ds_cylinder *c, double steps, double evals, doubl
 
 int ds_cylinder_run_stat(const ds_cylinder *c, int stat, double *out)
 {
-    if (c == NULL || out == NULL)
+    if (c == NULL)
         return DS_ERR_NULL;
+    if (out == NULL)
+        return ds_fail_query(&c->err, DS_ERR_NULL, "out is NULL");
     if (stat < 0 || stat > 2)
-        return DS_ERR_UNKNOWN_NAME;
+        return ds_fail_query(&c->err, DS_ERR_UNKNOWN_NAME,
+                             "stat = %d is not a ds_solver_stat (0..2)", stat);
     if (!c->have_run_stats)
-        return DS_ERR_STATE;
+        return ds_fail_query(&c->err, DS_ERR_STATE,
+                             "no periodic run: call ds_cylinder_run_periodic() first");
     *out = c->run_stats[stat];
     return DS_OK;
 }
@@ -1183,4 +1223,9 @@ int ds_cylinder_run_stat(const ds_cylinder *c, int stat, double *out)
 const char *ds_cylinder_last_error(const ds_cylinder *c)
 {
     return c == NULL ? "invalid handle (NULL)" : c->err.message;
+}
+
+ds_run_lock *ds_cylinder_run_lock(ds_cylinder *c)
+{
+    return &c->lock;
 }

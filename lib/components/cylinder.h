@@ -82,4 +82,8 @@ ds_error *ds_cylinder_error(ds_cylinder *cyl);
 int ds_cylinder_ports_ready(ds_cylinder *cyl);
 /* The last cycle's results indexed by ds_cycle_quantity, or NULL. */
 const double *ds_cylinder_results(const ds_cylinder *cyl);
+/* The run lock (core/run_lock.h): taken by a started engine. */
+struct ds_run_lock;
+struct ds_run_lock *ds_cylinder_run_lock(ds_cylinder *c);
+
 #endif

@@ -1,6 +1,8 @@
 /* Drivetrain inertia and load (the paper's section III, Eq. 5). */
 #include "drivetrain.h"
 
+#include "core/run_lock.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +13,7 @@ struct ds_drivetrain {
     int refs;
     ds_context *ctx;
     ds_error err;
+    ds_run_lock lock; /* held while part of a started engine */
     unsigned revision;
     double engine_inertia;
     int vehicle; /* load inertia from vehicle data */
@@ -39,6 +42,7 @@ int ds_drivetrain_new(ds_drivetrain **out, ds_context *ctx, double engine_inerti
     if (dt == NULL)
         return ds_fail(&ctx->err, DS_ERR_NOMEM, "out of memory for a drivetrain");
     dt->refs = 1;
+    ds_error_init(&dt->err, &ctx->err);
     dt->ctx = ctx;
     ds_context_ref(ctx);
     dt->engine_inertia = engine_inertia;
@@ -68,6 +72,10 @@ int ds_drivetrain_set_engine_inertia(ds_drivetrain *dt, double inertia)
 {
     if (dt == NULL)
         return DS_ERR_NULL;
+    int lock_rc = ds_run_lock_refuse(&dt->err, &dt->lock, "ds_drivetrain_set_engine_inertia()",
+                                     "drivetrain");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (!(ds_in_range(inertia, 0.0, 1e4) && inertia > 0))
         return ds_fail(&dt->err, DS_ERR_INVALID, "inertia = %g kg m^2 is outside (0, 1e4]",
                        inertia);
@@ -142,16 +150,20 @@ double ds_drivetrain_total_inertia(const ds_drivetrain *dt)
 
 int ds_drivetrain_get_load_inertia(const ds_drivetrain *dt, double *inertia)
 {
-    if (dt == NULL || inertia == NULL)
+    if (dt == NULL)
         return DS_ERR_NULL;
+    if (inertia == NULL)
+        return ds_fail_query(&dt->err, DS_ERR_NULL, "inertia is NULL");
     *inertia = load_inertia(dt);
     return DS_OK;
 }
 
 int ds_drivetrain_get_engine_inertia(const ds_drivetrain *dt, double *inertia)
 {
-    if (dt == NULL || inertia == NULL)
+    if (dt == NULL)
         return DS_ERR_NULL;
+    if (inertia == NULL)
+        return ds_fail_query(&dt->err, DS_ERR_NULL, "inertia is NULL");
     *inertia = dt->engine_inertia;
     return DS_OK;
 }
@@ -264,8 +276,10 @@ int ds_drivetrain_eval_load(ds_drivetrain *dt, double omega, double time, double
 
 int ds_drivetrain_load_torque(ds_drivetrain *dt, double omega, double time, double *torque)
 {
-    if (dt == NULL || torque == NULL)
+    if (dt == NULL)
         return DS_ERR_NULL;
+    if (torque == NULL)
+        return ds_fail_query(&dt->err, DS_ERR_NULL, "torque is NULL");
     if (!isfinite(omega) || !isfinite(time))
         return ds_fail(&dt->err, DS_ERR_INVALID, "%s is not finite",
                        isfinite(omega) ? "time" : "omega");
@@ -286,4 +300,9 @@ ds_error *ds_drivetrain_error(ds_drivetrain *dt)
 const char *ds_drivetrain_last_error(const ds_drivetrain *dt)
 {
     return dt == NULL ? "invalid handle (NULL)" : dt->err.message;
+}
+
+ds_run_lock *ds_drivetrain_run_lock(ds_drivetrain *dt)
+{
+    return &dt->lock;
 }

@@ -18,4 +18,8 @@ unsigned ds_drivetrain_revision(const ds_drivetrain *dt);
 
 ds_error *ds_drivetrain_error(ds_drivetrain *dt);
 
+/* The run lock (core/run_lock.h): taken by a started engine. */
+struct ds_run_lock;
+struct ds_run_lock *ds_drivetrain_run_lock(ds_drivetrain *dt);
+
 #endif

@@ -2,6 +2,8 @@
  * governor; droop cut-off, full-load and smoke limits).  docs/physics/governor.md. */
 #include "governor.h"
 
+#include "core/run_lock.h"
+
 #include "core/context.h"
 #include "manifold.h"
 
@@ -20,6 +22,7 @@ struct ds_governor {
     int refs;
     ds_context *ctx;
     ds_error err;
+    ds_run_lock lock; /* held while part of a started engine */
     int mode;
     double constant;
     double t0, duration, fmin, fmax;
@@ -48,6 +51,7 @@ int ds_governor_new(ds_governor **out, ds_context *ctx)
     if (g == NULL)
         return ds_fail(&ctx->err, DS_ERR_NOMEM, "out of memory for a governor");
     g->refs = 1;
+    ds_error_init(&g->err, &ctx->err);
     g->ctx = ctx;
     ds_context_ref(ctx);
     ds_ok(&g->err);
@@ -81,6 +85,10 @@ int ds_governor_set_constant(ds_governor *g, double fuel)
 {
     if (g == NULL)
         return DS_ERR_NULL;
+    int lock_rc =
+        ds_run_lock_refuse(&g->err, &g->lock, "ds_governor_set_constant()", "governor");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (check_fuel(&g->err, "fuel", fuel) != DS_OK)
         return DS_ERR_INVALID;
     g->mode = MODE_CONSTANT;
@@ -91,6 +99,11 @@ int ds_governor_set_constant(ds_governor *g, double fuel)
 static int set_profile(ds_governor *g, int mode, double t0, double duration, double fmin,
                        double fmax)
 {
+    int lock_rc = ds_run_lock_refuse(
+        &g->err, &g->lock,
+        mode == MODE_STEP ? "ds_governor_set_step()" : "ds_governor_set_ramp()", "governor");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (!ds_in_range(t0, 0.0, 1e6))
         return ds_fail(&g->err, DS_ERR_INVALID, "start time = %g s is outside 0..1e6", t0);
     if (mode != MODE_STEP && !(ds_in_range(duration, 0.0, 1e6) && duration > 0))
@@ -132,6 +145,10 @@ int ds_governor_set_polynomial(ds_governor *g, double t_start, double duration, 
 {
     if (g == NULL)
         return DS_ERR_NULL;
+    int lock_rc =
+        ds_run_lock_refuse(&g->err, &g->lock, "ds_governor_set_polynomial()", "governor");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (coeff == NULL)
         return ds_fail(&g->err, DS_ERR_NULL, "coeff is NULL");
     if (n < 1 || n > MAX_POLY)
@@ -162,6 +179,9 @@ int ds_governor_set_pi(ds_governor *g, double setpoint_rpm, double kp, double ki
 {
     if (g == NULL)
         return DS_ERR_NULL;
+    int lock_rc = ds_run_lock_refuse(&g->err, &g->lock, "ds_governor_set_pi()", "governor");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (!ds_in_range(setpoint_rpm, 0.0, 2e4))
         return ds_fail(&g->err, DS_ERR_INVALID, "setpoint_rpm = %g is outside 0..20000",
                        setpoint_rpm);
@@ -194,6 +214,10 @@ int ds_governor_set_callback(ds_governor *g, ds_fuel_fn fn, void *user_data)
 {
     if (g == NULL)
         return DS_ERR_NULL;
+    int lock_rc =
+        ds_run_lock_refuse(&g->err, &g->lock, "ds_governor_set_callback()", "governor");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (fn == NULL)
         return ds_fail(&g->err, DS_ERR_NULL, "fn is NULL (use ds_governor_set_constant)");
     g->mode = MODE_CALLBACK;
@@ -206,6 +230,10 @@ int ds_governor_set_full_load(ds_governor *g, int n, const double *rpm, const do
 {
     if (g == NULL)
         return DS_ERR_NULL;
+    int lock_rc =
+        ds_run_lock_refuse(&g->err, &g->lock, "ds_governor_set_full_load()", "governor");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (n == 0) {
         g->ncurve = 0;
         return ds_ok(&g->err);
@@ -250,6 +278,9 @@ int ds_governor_set_droop(ds_governor *g, double rated_rpm, double cutoff_rpm)
 {
     if (g == NULL)
         return DS_ERR_NULL;
+    int lock_rc = ds_run_lock_refuse(&g->err, &g->lock, "ds_governor_set_droop()", "governor");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (rated_rpm == 0.0) {
         g->rated = 0.0;
         return ds_ok(&g->err);
@@ -271,6 +302,10 @@ int ds_governor_set_smoke_limit(ds_governor *g, double min_afr, double volumetri
 {
     if (g == NULL)
         return DS_ERR_NULL;
+    int lock_rc =
+        ds_run_lock_refuse(&g->err, &g->lock, "ds_governor_set_smoke_limit()", "governor");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (intake == NULL) {
         ds_manifold_free(g->smoke_intake);
         g->smoke_intake = NULL;
@@ -366,8 +401,10 @@ int ds_governor_command(ds_governor *g, double time, double omega, double *fuel)
 
 int ds_governor_fuel(ds_governor *g, double time, double rpm, double *fuel)
 {
-    if (g == NULL || fuel == NULL)
+    if (g == NULL)
         return DS_ERR_NULL;
+    if (fuel == NULL)
+        return ds_fail_query(&g->err, DS_ERR_NULL, "fuel is NULL");
     if (!isfinite(time) || !isfinite(rpm))
         return ds_fail(&g->err, DS_ERR_INVALID, "%s is not finite",
                        isfinite(time) ? "rpm" : "time");
@@ -472,3 +509,8 @@ const ds_component_ops ds_governor_ops = {
     "governor", op_state_size,   op_state_scale, op_initial_state, NULL,     op_derivatives,
     NULL,       op_handle_event, NULL,           op_accept_step,   op_error, op_data,
 };
+
+ds_run_lock *ds_governor_run_lock(ds_governor *g)
+{
+    return &g->lock;
+}

@@ -16,4 +16,8 @@ int ds_governor_command(ds_governor *gov, double time, double omega, double *fue
 
 ds_error *ds_governor_error(ds_governor *gov);
 
+/* The run lock (core/run_lock.h): taken by a started engine. */
+struct ds_run_lock;
+struct ds_run_lock *ds_governor_run_lock(ds_governor *g);
+
 #endif

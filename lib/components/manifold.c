@@ -41,6 +41,7 @@ int ds_manifold_new(ds_manifold **out, ds_context *ctx, int kind, double pressur
     if (m == NULL)
         return ds_fail(&ctx->err, DS_ERR_NOMEM, "out of memory for a manifold");
     m->refs = 1;
+    ds_error_init(&m->err, &ctx->err);
     m->ctx = ctx;
     ds_context_ref(ctx);
     m->kind = kind;
@@ -81,6 +82,12 @@ int ds_manifold_set_state(ds_manifold *m, double pressure, double temperature,
 {
     if (m == NULL)
         return DS_ERR_NULL;
+    if (m->kind == DS_MANIFOLD_PLENUM) {
+        int lock_rc = ds_run_lock_refuse(&m->err, &m->lock,
+                                         "ds_manifold_set_state() of a plenum", "plenum");
+        if (lock_rc != DS_OK)
+            return lock_rc;
+    }
     int rc = check_state(&m->err, pressure, temperature, burned_far);
     if (rc != DS_OK)
         return rc;
@@ -94,6 +101,9 @@ int ds_manifold_set_volume(ds_manifold *m, double volume)
 {
     if (m == NULL)
         return DS_ERR_NULL;
+    int lock_rc = ds_run_lock_refuse(&m->err, &m->lock, "ds_manifold_set_volume()", "manifold");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (m->kind != DS_MANIFOLD_PLENUM)
         return ds_fail(&m->err, DS_ERR_INVALID, "volume: only a plenum has a volume");
     if (!ds_in_range(volume, 1e-6, 10.0))
@@ -121,12 +131,16 @@ int ds_manifold_set_wall(ds_manifold *m, double conductance, double wall_tempera
 
 int ds_manifold_value(const ds_manifold *m, int id, double *out)
 {
-    if (m == NULL || out == NULL)
+    if (m == NULL)
         return DS_ERR_NULL;
+    if (out == NULL)
+        return ds_fail_query(&m->err, DS_ERR_NULL, "out is NULL");
     const double v[DS_MV_VALUE_COUNT] = {m->gas.p, m->gas.T, m->gas.F,
                                          m->kind == DS_MANIFOLD_PLENUM ? m->mass : 0.0};
     if (id < 0 || id >= DS_MV_VALUE_COUNT)
-        return DS_ERR_UNKNOWN_NAME;
+        return ds_fail_query(&m->err, DS_ERR_UNKNOWN_NAME,
+                             "id = %d is not a ds_manifold_value_id (0..%d)", id,
+                             DS_MV_VALUE_COUNT - 1);
     *out = v[id];
     return DS_OK;
 }
@@ -209,8 +223,10 @@ static int op_derivatives(void *self, const ds_signals *s, const double *y, doub
 {
     ds_manifold *m = self;
     const double mass = y[DS_PL_MASS], T = y[DS_PL_TEMPERATURE];
-    if (!(mass > 0.0) || !(T > 150.0 && T < 4000.0))
-        return isfinite(mass) && isfinite(T) ? DS_RHS_RETRY : DS_RHS_FATAL;
+    if (!(mass > 0.0))
+        return ds_out_of_range(s, "gas mass", "kg", mass, 0.0, INFINITY);
+    if (!(T > 150.0 && T < 4000.0))
+        return ds_out_of_range(s, "gas temperature", "K", T, 150.0, 4000.0);
     double mfb = y[DS_PL_BURNED_FUEL];
     if (mfb < 0.0)
         mfb = 0.0;

@@ -6,6 +6,7 @@
 #include "dieselsim/manifold.h"
 #include "component.h"
 #include "core/context.h"
+#include "core/run_lock.h"
 #include "physics/thermo.h"
 
 /* The gas a connection reads during one derivative evaluation. */
@@ -31,6 +32,7 @@ struct ds_manifold {
     int refs;
     ds_context *ctx;
     ds_error err;
+    ds_run_lock lock; /* plenum: one started engine; prescribed: readers */
     int kind;
     ds_gas_view gas; /* the current evaluation's (prescribed: the set state) */
     ds_gas_view initial;

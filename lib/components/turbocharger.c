@@ -2,6 +2,8 @@
  * nozzle and the shaft speed as a state (docs/physics/turbocharger.md). */
 #include "turbocharger.h"
 
+#include "core/run_lock.h"
+
 #include "core/context.h"
 #include "core/options.h"
 #include "manifold.h"
@@ -30,6 +32,7 @@ struct ds_turbocharger {
     int refs;
     ds_context *ctx;
     ds_error err;
+    ds_run_lock lock; /* held while part of a started engine */
     ds_turbocharger_options opts;
     ds_turbine turbine;
     ds_compressor_map *map;
@@ -132,6 +135,7 @@ int ds_turbocharger_new(ds_turbocharger **out, ds_context *ctx,
         return rc;
     }
     tc->refs = 1;
+    ds_error_init(&tc->err, &ctx->err);
     tc->ctx = ctx;
     ds_context_ref(ctx);
     tc->opts = full;
@@ -167,6 +171,10 @@ int ds_turbocharger_set_compressor_map(ds_turbocharger *tc, const char *text)
 {
     if (tc == NULL)
         return DS_ERR_NULL;
+    int lock_rc = ds_run_lock_refuse(&tc->err, &tc->lock,
+                                     "ds_turbocharger_set_compressor_map()", "turbocharger");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (text == NULL)
         return ds_fail(&tc->err, DS_ERR_NULL, "text is NULL");
     ds_compressor_map *map = NULL;
@@ -182,6 +190,10 @@ int ds_turbocharger_load_compressor_map(ds_turbocharger *tc, const char *path)
 {
     if (tc == NULL)
         return DS_ERR_NULL;
+    int lock_rc = ds_run_lock_refuse(&tc->err, &tc->lock,
+                                     "ds_turbocharger_load_compressor_map()", "turbocharger");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (path == NULL)
         return ds_fail(&tc->err, DS_ERR_NULL, "path is NULL");
     FILE *f = fopen(path, "rb");
@@ -219,6 +231,10 @@ int ds_turbocharger_connect(ds_turbocharger *tc, int port, ds_manifold *m)
 {
     if (tc == NULL)
         return DS_ERR_NULL;
+    int lock_rc =
+        ds_run_lock_refuse(&tc->err, &tc->lock, "ds_turbocharger_connect()", "turbocharger");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (port < DS_TC_COMPRESSOR_IN || port > DS_TC_TURBINE_OUT)
         return ds_fail(&tc->err, DS_ERR_INVALID, "port = %d is not a ds_turbo_port (0..3)",
                        port);
@@ -250,15 +266,19 @@ ds_manifold *ds_turbocharger_port(const ds_turbocharger *tc, int port)
 
 int ds_turbocharger_value(const ds_turbocharger *tc, int id, double *out)
 {
-    if (tc == NULL || out == NULL)
+    if (tc == NULL)
         return DS_ERR_NULL;
+    if (out == NULL)
+        return ds_fail_query(&tc->err, DS_ERR_NULL, "out is NULL");
     const tc_out *o = &tc->out;
     const double v[DS_TV_VALUE_COUNT] = {
         tc->omega * RPM, o->mdot_c,  o->pr,      o->eta_c,      o->p_c, o->t_c2,
         o->t_ic,         o->mdot_t,  o->eta_t,   o->p_t,        o->bsr, o->surge,
         o->choke,        tc->mass_c, tc->mass_t, tc->surge_time};
     if (id < 0 || id >= DS_TV_VALUE_COUNT)
-        return DS_ERR_UNKNOWN_NAME;
+        return ds_fail_query(&tc->err, DS_ERR_UNKNOWN_NAME,
+                             "id = %d is not a ds_turbocharger_value_id (0..%d)", id,
+                             DS_TV_VALUE_COUNT - 1);
     *out = v[id];
     return DS_OK;
 }
@@ -412,3 +432,8 @@ const ds_component_ops ds_turbocharger_ops = {
     "turbocharger", op_state_size, op_state_scale, op_initial_state, NULL,     op_derivatives,
     NULL,           NULL,          NULL,           op_accept_step,   op_error, op_data,
 };
+
+ds_run_lock *ds_turbocharger_run_lock(ds_turbocharger *tc)
+{
+    return &tc->lock;
+}

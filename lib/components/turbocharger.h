@@ -12,4 +12,8 @@ void ds_turbocharger_ref(ds_turbocharger *tc);
 int ds_turbocharger_ready(ds_turbocharger *tc);
 ds_manifold *ds_turbocharger_port(const ds_turbocharger *tc, int port);
 
+/* The run lock (core/run_lock.h): taken by a started engine. */
+struct ds_run_lock;
+struct ds_run_lock *ds_turbocharger_run_lock(ds_turbocharger *tc);
+
 #endif

@@ -1,6 +1,8 @@
 /* The wastegate: a turbine bypass orifice (docs/physics/turbocharger.md). */
 #include "wastegate.h"
 
+#include "core/run_lock.h"
+
 #include "core/context.h"
 #include "manifold.h"
 #include "physics/valve.h"
@@ -12,6 +14,7 @@ struct ds_wastegate {
     int refs;
     ds_context *ctx;
     ds_error err;
+    ds_run_lock lock; /* held while part of a started engine */
     double max_area;
     ds_manifold *port[2];
     ds_manifold *sense;
@@ -34,6 +37,7 @@ int ds_wastegate_new(ds_wastegate **out, ds_context *ctx, double max_area)
     if (wg == NULL)
         return ds_fail(&ctx->err, DS_ERR_NOMEM, "out of memory for a wastegate");
     wg->refs = 1;
+    ds_error_init(&wg->err, &ctx->err);
     wg->ctx = ctx;
     ds_context_ref(ctx);
     wg->max_area = max_area;
@@ -65,6 +69,10 @@ int ds_wastegate_connect(ds_wastegate *wg, int port, ds_manifold *m)
 {
     if (wg == NULL)
         return DS_ERR_NULL;
+    int lock_rc =
+        ds_run_lock_refuse(&wg->err, &wg->lock, "ds_wastegate_connect()", "wastegate");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (port != DS_WG_INLET && port != DS_WG_OUTLET)
         return ds_fail(&wg->err, DS_ERR_INVALID, "port = %d is not a ds_wastegate_port (0, 1)",
                        port);
@@ -83,6 +91,10 @@ int ds_wastegate_set_actuator(ds_wastegate *wg, ds_manifold *sense, double open_
 {
     if (wg == NULL)
         return DS_ERR_NULL;
+    int lock_rc =
+        ds_run_lock_refuse(&wg->err, &wg->lock, "ds_wastegate_set_actuator()", "wastegate");
+    if (lock_rc != DS_OK)
+        return lock_rc;
     if (sense == NULL)
         return ds_fail(&wg->err, DS_ERR_NULL, "sense is NULL");
     if (!ds_in_range(open_pressure, 1e4, 1e7))
@@ -125,11 +137,15 @@ ds_manifold *ds_wastegate_port(const ds_wastegate *wg, int port)
 
 int ds_wastegate_value(const ds_wastegate *wg, int id, double *out)
 {
-    if (wg == NULL || out == NULL)
+    if (wg == NULL)
         return DS_ERR_NULL;
+    if (out == NULL)
+        return ds_fail_query(&wg->err, DS_ERR_NULL, "out is NULL");
     const double v[DS_WV_VALUE_COUNT] = {wg->opening, wg->flow, wg->mass};
     if (id < 0 || id >= DS_WV_VALUE_COUNT)
-        return DS_ERR_UNKNOWN_NAME;
+        return ds_fail_query(&wg->err, DS_ERR_UNKNOWN_NAME,
+                             "id = %d is not a ds_wastegate_value_id (0..%d)", id,
+                             DS_WV_VALUE_COUNT - 1);
     *out = v[id];
     return DS_OK;
 }
@@ -222,3 +238,8 @@ const ds_component_ops ds_wastegate_ops = {
     "wastegate", op_state_size, op_state_scale, op_initial_state, NULL,     op_derivatives,
     NULL,        NULL,          NULL,           op_accept_step,   op_error, op_data,
 };
+
+ds_run_lock *ds_wastegate_run_lock(ds_wastegate *wg)
+{
+    return &wg->lock;
+}

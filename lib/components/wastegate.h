@@ -11,4 +11,8 @@ void ds_wastegate_ref(ds_wastegate *wg);
 int ds_wastegate_ready(ds_wastegate *wg);
 ds_manifold *ds_wastegate_port(const ds_wastegate *wg, int port);
 
+/* The run lock (core/run_lock.h): taken by a started engine. */
+struct ds_run_lock;
+struct ds_run_lock *ds_wastegate_run_lock(ds_wastegate *wg);
+
 #endif

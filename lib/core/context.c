@@ -33,7 +33,8 @@ const char *ds_version_string(void)
     X(DS_ERR_CALLBACK, "a callback asked to stop or failed")                                   \
     X(DS_ERR_STALL, "the engine stalled")                                                      \
     X(DS_ERR_OVERSPEED, "the engine overspeeded")                                              \
-    X(DS_ERR_SURGE, "a turbocharger compressor surged")
+    X(DS_ERR_SURGE, "a turbocharger compressor surged")                                        \
+    X(DS_ERR_INTERRUPTED, "interrupted by ds_engine_interrupt()")
 
 const char *ds_status_str(int status)
 {
@@ -58,7 +59,7 @@ int ds_context_new(ds_context **out)
         return DS_ERR_NOMEM;
     ctx->refs = 1;
     ctx->log_max_level = DS_LOG_WARNING;
-    ds_ok(&ctx->err);
+    ds_error_init(&ctx->err, NULL);
     *out = ctx;
     return DS_OK;
 }

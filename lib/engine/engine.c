@@ -12,9 +12,12 @@
 #include "components/turbocharger.h"
 #include "components/wastegate.h"
 #include "core/context.h"
+#include "core/run_lock.h"
 #include "solver/integrator.h"
 
 #include <math.h>
+#include <stdatomic.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -51,6 +54,8 @@ struct ds_engine {
     ds_governor *gov;
     ds_manifold *plenum[MAX_PLENUMS]; /* found at start (borrowed) */
     int nplenum;
+    ds_manifold *prescribed[MAX_PLENUMS]; /* prescribed manifolds of the run (borrowed) */
+    int nprescribed;
     ds_run_options ro;
     char stepper[STEPPER_NAME_MAX];
     double stall_rpm;
@@ -60,6 +65,8 @@ struct ds_engine {
     ds_integrator *in;
     ds_crankshaft cs;
     int started;
+    int locked;           /* the components' run locks are held (between start and stop) */
+    atomic_int interrupt; /* ds_engine_interrupt(), from any thread */
     engine_out out;
     double *dy_scratch;
     /* sampling */
@@ -81,6 +88,8 @@ int ds_engine_new(ds_engine **out, ds_context *ctx)
     if (e == NULL)
         return ds_fail(&ctx->err, DS_ERR_NOMEM, "out of memory for an engine");
     e->refs = 1;
+    ds_error_init(&e->err, &ctx->err);
+    atomic_init(&e->interrupt, 0);
     e->ctx = ctx;
     ds_context_ref(ctx);
     ds_run_options_init(&e->ro, sizeof e->ro);
@@ -95,8 +104,62 @@ int ds_engine_new(ds_engine **out, ds_context *ctx)
     return DS_OK;
 }
 
+/* The run locks of every component of the run (core/run_lock.h). */
+static void unlock_components(ds_engine *e)
+{
+    if (!e->locked)
+        return;
+    for (int i = 0; i < e->n; i++)
+        ds_run_lock_give(ds_cylinder_run_lock(e->cyl[i]), e);
+    for (int i = 0; i < e->ntc; i++)
+        ds_run_lock_give(ds_turbocharger_run_lock(e->tc[i]), e);
+    for (int i = 0; i < e->nwg; i++)
+        ds_run_lock_give(ds_wastegate_run_lock(e->wg[i]), e);
+    for (int i = 0; i < e->nplenum; i++)
+        ds_run_lock_give(&e->plenum[i]->lock, e);
+    for (int i = 0; i < e->nprescribed; i++)
+        ds_run_lock_unread(&e->prescribed[i]->lock);
+    if (e->gov != NULL)
+        ds_run_lock_give(ds_governor_run_lock(e->gov), e);
+    ds_run_lock_give(ds_drivetrain_run_lock(e->dt), e);
+    e->locked = 0;
+}
+
+static int lock_one(ds_engine *e, ds_run_lock *l, const char *kind, int number)
+{
+    if (ds_run_lock_take(l, e) == DS_OK)
+        return DS_OK;
+    unlock_components(e);
+    return ds_fail(&e->err, DS_ERR_STATE,
+                   "%s %d is part of another started engine (stop that run first)", kind,
+                   number);
+}
+
+static int lock_components(ds_engine *e)
+{
+    e->locked = 1; /* so that a failure below releases what was taken */
+    int rc = DS_OK;
+    for (int i = 0; i < e->n && rc == DS_OK; i++)
+        rc = lock_one(e, ds_cylinder_run_lock(e->cyl[i]), "cylinder", i + 1);
+    for (int i = 0; i < e->ntc && rc == DS_OK; i++)
+        rc = lock_one(e, ds_turbocharger_run_lock(e->tc[i]), "turbocharger", i + 1);
+    for (int i = 0; i < e->nwg && rc == DS_OK; i++)
+        rc = lock_one(e, ds_wastegate_run_lock(e->wg[i]), "wastegate", i + 1);
+    for (int i = 0; i < e->nplenum && rc == DS_OK; i++)
+        rc = lock_one(e, &e->plenum[i]->lock, "plenum", i + 1);
+    if (rc == DS_OK && e->gov != NULL)
+        rc = lock_one(e, ds_governor_run_lock(e->gov), "the governor", 1);
+    if (rc == DS_OK)
+        rc = lock_one(e, ds_drivetrain_run_lock(e->dt), "the drivetrain", 1);
+    if (rc == DS_OK)
+        for (int i = 0; i < e->nprescribed; i++)
+            ds_run_lock_read(&e->prescribed[i]->lock);
+    return rc;
+}
+
 static void stop_run(ds_engine *e)
 {
+    unlock_components(e);
     ds_integrator_free(e->in);
     e->in = NULL;
     ds_system_release(&e->sys);
@@ -187,10 +250,13 @@ int ds_engine_set_firing_order(ds_engine *e, int n, const int *order)
 
 int ds_engine_get_firing_delay(const ds_engine *e, int number, double *delay_deg)
 {
-    if (e == NULL || delay_deg == NULL)
+    if (e == NULL)
         return DS_ERR_NULL;
+    if (delay_deg == NULL)
+        return ds_fail_query(&e->err, DS_ERR_NULL, "delay_deg is NULL");
     if (number < 1 || number > e->n)
-        return DS_ERR_INVALID;
+        return ds_fail_query(&e->err, DS_ERR_INVALID, "number = %d is outside 1..%d", number,
+                             e->n);
     *delay_deg = e->delay[number - 1] / DEG;
     return DS_OK;
 }
@@ -344,10 +410,12 @@ static int compute_outputs(ds_engine *e, double theta, const double *y)
         if (ce->status == DS_ERR_CALLBACK)
             return ds_error_copy(&e->err, ce);
     }
-    if (rc != 0)
+    if (rc != 0) {
+        char what[160];
+        ds_system_describe_failure(&e->sys, what, sizeof what);
         return ds_fail(&e->err, rc == DS_RHS_FATAL ? DS_ERR_NONFINITE : DS_ERR_PHYSICS,
-                       "outputs not computable at %.3f deg: the state is %s", theta / DEG,
-                       rc == DS_RHS_FATAL ? "not finite" : "outside its physical range");
+                       "outputs not computable at %.3f deg: %s", theta / DEG, what);
+    }
     ds_signals s;
     ds_system_signals(&e->sys, theta, y, &s);
     for (int i = 0; i < e->n; i++) {
@@ -420,7 +488,8 @@ static int hook_sample(void *user, double theta, const double *y)
         csv_row(e);
     if (e->sample_fn != NULL && on_grid(theta, e->sample_interval) &&
         e->sample_fn(e, e->sample_user) != 0)
-        return DS_ERR_CALLBACK;
+        return ds_fail(&e->err, DS_ERR_CALLBACK,
+                       "the sampler asked to stop at crank angle %.3f deg", theta / DEG);
     return DS_OK;
 }
 
@@ -470,8 +539,18 @@ int ds_engine_record_csv(ds_engine *e, const char *path, double interval_deg)
 /* Collects the plenums every connection refers to, once each. */
 static int add_plenum(ds_engine *e, ds_manifold *m)
 {
-    if (m == NULL || !ds_manifold_is_plenum(m))
+    if (m == NULL)
         return DS_OK;
+    if (!ds_manifold_is_plenum(m)) {
+        for (int i = 0; i < e->nprescribed; i++)
+            if (e->prescribed[i] == m)
+                return DS_OK;
+        if (e->nprescribed == MAX_PLENUMS)
+            return ds_fail(&e->err, DS_ERR_INVALID,
+                           "an engine has at most %d prescribed manifolds", MAX_PLENUMS);
+        e->prescribed[e->nprescribed++] = m;
+        return DS_OK;
+    }
     for (int i = 0; i < e->nplenum; i++)
         if (e->plenum[i] == m)
             return DS_OK;
@@ -490,6 +569,7 @@ static int find_plenums(ds_engine *e)
 {
     int rc = DS_OK;
     e->nplenum = 0;
+    e->nprescribed = 0;
     for (int i = 0; i < e->n && rc == DS_OK; i++)
         for (int p = 0; p < 2 && rc == DS_OK; p++)
             rc = add_plenum(e, ds_cylinder_port(e->cyl[i], p));
@@ -526,10 +606,14 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
         if (ds_wastegate_ready(e->wg[i]) != DS_OK)
             return ds_fail(&e->err, DS_ERR_STATE, "wastegate %d: %s", i + 1,
                            ds_wastegate_last_error(e->wg[i]));
+    /* A restart: the old run ends first (its wiring cannot have changed,
+     * the run locks saw to that). */
+    stop_run(e);
     int rc = find_plenums(e);
+    if (rc == DS_OK)
+        rc = lock_components(e);
     if (rc != DS_OK)
         return rc;
-    stop_run(e);
 
     double vd = 0.0;
     for (int i = 0; i < e->n; i++) {
@@ -590,6 +674,7 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
     }
     ds_sample_hook hook = {hook_next, hook_sample, e};
     ds_integrator_set_sample_hook(e->in, &hook);
+    ds_integrator_set_interrupt(e->in, &e->interrupt);
     e->dt_revision = ds_drivetrain_revision(e->dt);
     e->started = 1;
     rc = compute_outputs(e, 0.0, ds_integrator_state(e->in));
@@ -609,6 +694,22 @@ static int advance(ds_engine *e, double theta_end, double t_end)
     if (rc != DS_OK)
         return rc;
     return rc2 == DS_OK ? ds_ok(&e->err) : rc2;
+}
+
+int ds_engine_stop(ds_engine *e)
+{
+    if (e == NULL)
+        return DS_ERR_NULL;
+    stop_run(e);
+    return ds_ok(&e->err);
+}
+
+int ds_engine_interrupt(ds_engine *e)
+{
+    if (e == NULL)
+        return DS_ERR_NULL;
+    atomic_store_explicit(&e->interrupt, 1, memory_order_release);
+    return DS_OK;
 }
 
 int ds_engine_advance_time(ds_engine *e, double dt)
@@ -636,8 +737,10 @@ int ds_engine_advance_angle(ds_engine *e, double deg)
 
 int ds_engine_value(ds_engine *e, int id, double *out)
 {
-    if (e == NULL || out == NULL)
+    if (e == NULL)
         return DS_ERR_NULL;
+    if (out == NULL)
+        return ds_fail_query(&e->err, DS_ERR_NULL, "out is NULL");
     if (id < 0 || id >= DS_EV_VALUE_COUNT)
         return ds_fail(&e->err, DS_ERR_UNKNOWN_NAME, "id = %d is not a ds_engine_value_id", id);
     if (!e->started)
@@ -653,12 +756,18 @@ int ds_engine_value(ds_engine *e, int id, double *out)
 
 int ds_engine_cycle_value(const ds_engine *e, int id, double *out)
 {
-    if (e == NULL || out == NULL)
+    if (e == NULL)
         return DS_ERR_NULL;
+    if (out == NULL)
+        return ds_fail_query(&e->err, DS_ERR_NULL, "out is NULL");
     if (id < 0 || id >= DS_EC_VALUE_COUNT)
-        return DS_ERR_UNKNOWN_NAME;
-    if (!e->started || !e->cs.have_result)
-        return DS_ERR_STATE;
+        return ds_fail_query(&e->err, DS_ERR_UNKNOWN_NAME,
+                             "id = %d is not a ds_engine_cycle_id (0..%d)", id,
+                             DS_EC_VALUE_COUNT - 1);
+    if (!e->started)
+        return ds_fail_query(&e->err, DS_ERR_STATE, "call ds_engine_start() first");
+    if (!e->cs.have_result)
+        return ds_fail_query(&e->err, DS_ERR_STATE, "no engine cycle has completed yet");
     *out = e->cs.result[id];
     return DS_OK;
 }
@@ -674,12 +783,16 @@ const char *ds_engine_cycle_name(int id)
 
 int ds_engine_solver_stat(const ds_engine *e, int stat, double *out)
 {
-    if (e == NULL || out == NULL)
+    if (e == NULL)
         return DS_ERR_NULL;
+    if (out == NULL)
+        return ds_fail_query(&e->err, DS_ERR_NULL, "out is NULL");
     if (stat < 0 || stat >= DS_STAT_COUNT)
-        return DS_ERR_UNKNOWN_NAME;
+        return ds_fail_query(&e->err, DS_ERR_UNKNOWN_NAME,
+                             "stat = %d is not a ds_solver_stat (0..%d)", stat,
+                             DS_STAT_COUNT - 1);
     if (e->in == NULL)
-        return DS_ERR_STATE;
+        return ds_fail_query(&e->err, DS_ERR_STATE, "call ds_engine_start() first");
     const double v[DS_STAT_COUNT] = {(double)ds_integrator_steps(e->in),
                                      (double)e->sys.rhs_evals,
                                      (double)ds_integrator_events(e->in)};
@@ -689,23 +802,49 @@ int ds_engine_solver_stat(const ds_engine *e, int stat, double *out)
 
 /* ----- snapshots ---------------------------------------------------------- */
 
+/* A snapshot: this header, then theta and the step guess, y, the engine's
+ * outputs, alpha and every component's discrete data (docs/architecture.md). */
 typedef struct snapshot_header {
-    uint32_t magic;   /* 'DSS1' */
-    uint32_t version; /* of this layout */
-    uint64_t size;    /* of the whole snapshot [bytes] */
-    uint64_t shape;   /* hash of the system's structure */
-    uint64_t n;       /* continuous states */
+    uint32_t magic;    /* 'DSS2' */
+    uint32_t version;  /* of this layout */
+    uint64_t size;     /* of the whole snapshot [bytes] */
+    uint64_t checksum; /* FNV-1a (64 bit) of the whole snapshot, this field taken as 0 */
+    uint64_t build;    /* library version, sizeof(double) and byte order */
+    uint64_t shape;    /* hash of the system's structure */
+    uint64_t n;        /* continuous states */
 } snapshot_header;
 
-#define SNAPSHOT_MAGIC   0x31535344u
-#define SNAPSHOT_VERSION 1u
+#define SNAPSHOT_MAGIC   0x32535344u
+#define SNAPSHOT_VERSION 2u
+#define FNV_OFFSET       1469598103934665603ull
+#define FNV_PRIME        1099511628211ull
 
+/* FNV-1a: each byte step is a bijection of the hash, so a snapshot that
+ * differs from the saved one in any single byte (or any bits of it) can
+ * never match its checksum. */
 static uint64_t fnv(uint64_t h, const void *p, size_t n)
 {
     const unsigned char *b = p;
     for (size_t i = 0; i < n; i++)
-        h = (h ^ b[i]) * 1099511628211ull;
+        h = (h ^ b[i]) * FNV_PRIME;
     return h;
+}
+
+static uint64_t build_identity(void)
+{
+    const uint32_t order = 0x01020304u;
+    unsigned char first;
+    memcpy(&first, &order, 1);
+    return (uint64_t)DS_VERSION_NUMBER << 16 | (uint64_t)sizeof(double) << 8 | first;
+}
+
+static uint64_t snapshot_checksum(const unsigned char *b, size_t size)
+{
+    const size_t at = offsetof(snapshot_header, checksum);
+    const uint64_t zero = 0;
+    uint64_t h = fnv(FNV_OFFSET, b, at);
+    h = fnv(h, &zero, sizeof zero);
+    return fnv(h, b + at + sizeof zero, size - at - sizeof zero);
 }
 
 /* Walks the discrete data of every component: with copy 0 it only
@@ -736,7 +875,7 @@ static size_t walk_data(const ds_engine *e, unsigned char *buf, int copy, uint64
 
 static size_t snapshot_size(const ds_engine *e, uint64_t *shape)
 {
-    *shape = fnv(1469598103934665603ull, &e->sys.n, sizeof e->sys.n);
+    *shape = fnv(FNV_OFFSET, &e->sys.n, sizeof e->sys.n);
     size_t data = walk_data(e, NULL, 0, shape);
     return sizeof(snapshot_header) + (2 + (size_t)e->sys.n) * sizeof(double) + sizeof e->out +
            sizeof e->sys.alpha + data;
@@ -744,10 +883,12 @@ static size_t snapshot_size(const ds_engine *e, uint64_t *shape)
 
 int ds_engine_state_size(const ds_engine *e, size_t *size)
 {
-    if (e == NULL || size == NULL)
+    if (e == NULL)
         return DS_ERR_NULL;
+    if (size == NULL)
+        return ds_fail_query(&e->err, DS_ERR_NULL, "size is NULL");
     if (!e->started)
-        return DS_ERR_STATE;
+        return ds_fail_query(&e->err, DS_ERR_STATE, "call ds_engine_start() first");
     uint64_t shape;
     *size = snapshot_size(e, &shape);
     return DS_OK;
@@ -755,16 +896,22 @@ int ds_engine_state_size(const ds_engine *e, size_t *size)
 
 int ds_engine_save_state(const ds_engine *e, void *buf, size_t size)
 {
-    if (e == NULL || buf == NULL)
+    if (e == NULL)
         return DS_ERR_NULL;
+    if (buf == NULL)
+        return ds_fail_query(&e->err, DS_ERR_NULL, "buf is NULL");
     if (!e->started)
-        return DS_ERR_STATE;
+        return ds_fail_query(&e->err, DS_ERR_STATE, "call ds_engine_start() first");
     uint64_t shape;
     size_t need = snapshot_size(e, &shape);
     if (size < need)
-        return DS_ERR_INVALID;
+        return ds_fail_query(&e->err, DS_ERR_INVALID,
+                             "buffer of %zu bytes is too small: the snapshot is %zu bytes "
+                             "(ds_engine_state_size())",
+                             size, need);
     unsigned char *b = buf;
-    snapshot_header h = {SNAPSHOT_MAGIC, SNAPSHOT_VERSION, need, shape, (uint64_t)e->sys.n};
+    snapshot_header h = {SNAPSHOT_MAGIC, SNAPSHOT_VERSION,  need, 0, build_identity(),
+                         shape,          (uint64_t)e->sys.n};
     size_t off = 0;
     memcpy(b, &h, sizeof h);
     off += sizeof h;
@@ -778,6 +925,8 @@ int ds_engine_save_state(const ds_engine *e, void *buf, size_t size)
     memcpy(b + off, &e->sys.alpha, sizeof e->sys.alpha);
     off += sizeof e->sys.alpha;
     walk_data(e, b + off, 1, NULL);
+    h.checksum = snapshot_checksum(b, need);
+    memcpy(b + offsetof(snapshot_header, checksum), &h.checksum, sizeof h.checksum);
     return DS_OK;
 }
 
@@ -789,30 +938,48 @@ int ds_engine_restore_state(ds_engine *e, const void *buf, size_t size)
         return ds_fail(&e->err, DS_ERR_NULL, "buf is NULL");
     if (!e->started)
         return ds_fail(&e->err, DS_ERR_STATE, "call ds_engine_start() before restoring");
-    snapshot_header h;
-    if (size < sizeof h)
-        return ds_fail(&e->err, DS_ERR_INVALID, "snapshot of %zu bytes is too short", size);
-    memcpy(&h, buf, sizeof h);
-    if (h.magic != SNAPSHOT_MAGIC || h.version != SNAPSHOT_VERSION)
-        return ds_fail(&e->err, DS_ERR_INVALID,
-                       "not a snapshot of this library version (magic %08x, version %u)",
-                       (unsigned)h.magic, (unsigned)h.version);
     uint64_t shape;
-    size_t need = snapshot_size(e, &shape);
-    if (h.n != (uint64_t)e->sys.n || h.shape != shape || h.size != need || size < need)
+    const size_t need = snapshot_size(e, &shape);
+    if (size != need)
         return ds_fail(&e->err, DS_ERR_INVALID,
-                       "snapshot belongs to an engine wired differently (%llu states, this "
-                       "engine has %d)",
-                       (unsigned long long)h.n, e->sys.n);
+                       "snapshot of %zu bytes refused: this engine's snapshots are %zu bytes "
+                       "(the buffer is %s, or from an engine wired differently)",
+                       size, need, size < need ? "truncated" : "extended");
     const unsigned char *b = buf;
+    snapshot_header h;
+    memcpy(&h, b, sizeof h);
+    const uint64_t sum = snapshot_checksum(b, size);
+    if (h.checksum != sum)
+        return ds_fail(&e->err, DS_ERR_INVALID,
+                       "snapshot is corrupted: its checksum is %016llx, its content gives "
+                       "%016llx",
+                       (unsigned long long)h.checksum, (unsigned long long)sum);
+    if (h.magic != SNAPSHOT_MAGIC || h.version != SNAPSHOT_VERSION ||
+        h.build != build_identity())
+        return ds_fail(&e->err, DS_ERR_INVALID,
+                       "snapshot of another library build (magic %08x, layout %u, build "
+                       "%llx; this library: %08x, %u, %llx)",
+                       (unsigned)h.magic, (unsigned)h.version, (unsigned long long)h.build,
+                       SNAPSHOT_MAGIC, SNAPSHOT_VERSION, (unsigned long long)build_identity());
+    if (h.n != (uint64_t)e->sys.n || h.shape != shape || h.size != need)
+        return ds_fail(&e->err, DS_ERR_INVALID,
+                       "snapshot belongs to an engine wired differently (%llu states, shape "
+                       "%016llx; this engine: %d states, shape %016llx)",
+                       (unsigned long long)h.n, (unsigned long long)h.shape, e->sys.n,
+                       (unsigned long long)shape);
     size_t off = sizeof h;
     double th[2];
     memcpy(th, b + off, sizeof th);
     off += sizeof th;
-    const double *y = (const double *)(const void *)(b + off);
     double *ycopy = e->dy_scratch; /* aligned scratch of n doubles */
-    memcpy(ycopy, y, (size_t)e->sys.n * sizeof(double));
+    memcpy(ycopy, b + off, (size_t)e->sys.n * sizeof(double));
     off += (size_t)e->sys.n * sizeof(double);
+    int finite = isfinite(th[0]) && isfinite(th[1]) && th[1] > 0;
+    for (int i = 0; i < e->sys.n; i++)
+        finite = finite && isfinite(ycopy[i]);
+    if (!finite)
+        return ds_fail(&e->err, DS_ERR_INVALID,
+                       "snapshot holds a non-finite state although its checksum matches");
     memcpy(&e->out, b + off, sizeof e->out);
     off += sizeof e->out;
     memcpy(&e->sys.alpha, b + off, sizeof e->sys.alpha);

@@ -3,6 +3,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -48,6 +49,7 @@ struct ds_integrator {
     double *y_s;  /* interpolated state */
     int dy_a_valid;
     ds_sample_hook hook;
+    atomic_int *interrupt; /* set by another thread: return at the next step */
     long steps;
     long events;
 };
@@ -88,8 +90,15 @@ static int gsl_rhs(double t, const double y[], double dydt[], void *params)
     if (rc != 0)
         return rc;
     for (int i = 0; i < sys->n; i++)
-        if (!isfinite(dydt[i]))
+        if (!isfinite(dydt[i])) {
+            sys->fail_entry = -1; /* state 0 is the time */
+            for (int k = 0; k < sys->count; k++)
+                if (i >= sys->entries[k].offset &&
+                    i < sys->entries[k].offset + sys->entries[k].size)
+                    sys->fail_entry = k;
+            sys->range = (ds_range_report){"the derivative of a state", "", dydt[i], 0, 0};
             return GSL_EBADFUNC;
+        }
     return GSL_SUCCESS;
 }
 
@@ -233,6 +242,11 @@ long ds_integrator_events(const ds_integrator *in)
     return in->events;
 }
 
+void ds_integrator_set_interrupt(ds_integrator *in, atomic_int *flag)
+{
+    in->interrupt = flag;
+}
+
 void ds_integrator_set_sample_hook(ds_integrator *in, const ds_sample_hook *hook)
 {
     if (hook != NULL)
@@ -289,15 +303,18 @@ static int map_gsl(ds_integrator *in, int status, ds_error *err)
         if (ce->status == DS_ERR_CALLBACK)
             return ds_error_copy(err, ce);
     }
+    char what[160];
+    ds_system_describe_failure(in->sys, what, sizeof what);
     if (status == GSL_EBADFUNC)
-        return ds_fail(err, DS_ERR_NONFINITE,
-                       "derivative became non-finite at crank angle %.3f deg (stepper %s)", deg,
-                       in->type->name);
+        return ds_fail(
+            err, DS_ERR_NONFINITE,
+            "a derivative became non-finite at crank angle %.3f deg (%s; stepper %s)", deg,
+            what, in->type->name);
     if (status == DS_RHS_RETRY)
         return ds_fail(err, DS_ERR_PHYSICS,
-                       "state left its physical range at crank angle %.3f deg and the step "
-                       "size could not be reduced further (stepper %s)",
-                       deg, in->type->name);
+                       "%s at crank angle %.3f deg, and the step size could not be reduced "
+                       "further (stepper %s)",
+                       what, deg, in->type->name);
     return ds_fail(err, DS_ERR_SOLVER, "stepper %s failed at crank angle %.3f deg: %s",
                    in->type->name, deg, gsl_strerror(status));
 }
@@ -444,8 +461,7 @@ static int emit_samples(ds_integrator *in, double theta_a, const double *y_a, ds
                 h00 * y_a[i] + h10 * h * in->dy_a[i] + h01 * in->y[i] + h11 * h * in->dy_b[i];
         rc = in->hook.sample(in->hook.user, ts, in->y_s);
         if (rc != DS_OK)
-            return ds_fail(err, rc, "stopped by the sampler at crank angle %.3f deg",
-                           ts * 180.0 / M_PI);
+            return rc; /* the hook's owner has said why in err */
     }
     memcpy(in->dy_a, in->dy_b, (size_t)n * sizeof *in->dy_a);
     in->dy_a_valid = 1;
@@ -475,6 +491,14 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
         while (rc == DS_OK && in->theta < target - eps) {
             double theta_a = in->theta;
             memcpy(y_a, in->y, (size_t)n * sizeof *y_a);
+            if (in->interrupt != NULL &&
+                atomic_exchange_explicit(in->interrupt, 0, memory_order_acq_rel)) {
+                rc = ds_fail(err, DS_ERR_INTERRUPTED,
+                             "interrupted at crank angle %.3f deg, time %.9g s: the state is "
+                             "that of the last accepted step",
+                             in->theta * 180.0 / M_PI, in->y[0]);
+                break;
+            }
             if (in->steps >= step_limit) {
                 rc = ds_fail(
                     err, DS_ERR_SOLVER,

@@ -7,6 +7,8 @@
 
 #include "system.h"
 
+#include <stdatomic.h>
+
 typedef struct ds_integrator ds_integrator;
 
 typedef struct ds_integrator_settings {
@@ -51,6 +53,10 @@ typedef struct ds_sample_hook {
     void *user;
 } ds_sample_hook;
 void ds_integrator_set_sample_hook(ds_integrator *in, const ds_sample_hook *hook);
+
+/* A flag another thread may set: ds_integrator_advance() clears it and
+ * returns DS_ERR_INTERRUPTED before its next step (NULL: none). */
+void ds_integrator_set_interrupt(ds_integrator *in, atomic_int *flag);
 
 /* The step-size guess [rad] for the next step, and setting the whole
  * integration state at once (snapshot restore): theta, y (copied), h; the

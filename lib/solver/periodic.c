@@ -1,6 +1,7 @@
 /* One cylinder at a prescribed constant speed, cycle after cycle, to a
  * periodic steady state: the steady-state use of the parent model. */
 #include "components/cylinder.h"
+#include "core/run_lock.h"
 #include "core/options.h"
 #include "integrator.h"
 
@@ -79,6 +80,10 @@ int ds_cylinder_run_periodic(ds_cylinder *cyl, double speed_rpm, const ds_run_op
     ds_error *e = ds_cylinder_error(cyl);
     if (cycles_run != NULL)
         *cycles_run = 0;
+    int rc = ds_run_lock_refuse(e, ds_cylinder_run_lock(cyl), "ds_cylinder_run_periodic()",
+                                "cylinder");
+    if (rc != DS_OK)
+        return rc;
     ds_run_options defaults;
     if (opts == NULL) {
         ds_run_options_init(&defaults, sizeof defaults);
@@ -88,7 +93,7 @@ int ds_cylinder_run_periodic(ds_cylinder *cyl, double speed_rpm, const ds_run_op
         return ds_fail(e, DS_ERR_INVALID, "speed_rpm = %g is outside 10..20000", speed_rpm);
     ds_integrator_settings set;
     ds_run_options full;
-    int rc = ds_run_options_check(e, opts, &full, &set);
+    rc = ds_run_options_check(e, opts, &full, &set);
     if (rc != DS_OK)
         return rc;
     opts = &full;
@@ -109,7 +114,7 @@ int ds_cylinder_run_periodic(ds_cylinder *cyl, double speed_rpm, const ds_run_op
         return rc;
     }
     ds_integrator *in = NULL;
-    ds_error err;
+    ds_error err = {0};
     ds_ok(&err);
     rc = ds_integrator_new(&in, &sys, &set, &err);
     if (rc == DS_OK)

@@ -54,12 +54,39 @@ int ds_system_finalize(ds_system *sys)
     return DS_OK;
 }
 
+void ds_system_describe_failure(const ds_system *sys, char *buf, size_t size)
+{
+    const ds_range_report *r = &sys->range;
+    char who[48] = "the system";
+    if (sys->fail_entry >= 0 && sys->fail_entry < sys->count) {
+        /* "cylinder 3": the entry's kind and its number among its kind */
+        const char *kind = sys->entries[sys->fail_entry].ops->kind;
+        int number = 0;
+        for (int i = 0; i <= sys->fail_entry; i++)
+            number += sys->entries[i].ops->kind == kind;
+        ds_format(who, sizeof who, "%s %d", kind, number);
+    }
+    if (r->quantity == NULL)
+        ds_format(buf, size, "%s: no range report", who);
+    else if (isnan(r->lo))
+        ds_format(buf, size, "%s: %s failed", who, r->quantity);
+    else if (!isfinite(r->value))
+        ds_format(buf, size, "%s: %s is %g (not finite)", who, r->quantity, r->value);
+    else if (isinf(r->hi))
+        ds_format(buf, size, "%s: %s %g %s is not above %g %s", who, r->quantity, r->value,
+                  r->unit, r->lo, r->unit);
+    else
+        ds_format(buf, size, "%s: %s %g %s is outside %g..%g %s", who, r->quantity, r->value,
+                  r->unit, r->lo, r->hi, r->unit);
+}
+
 void ds_system_signals(const ds_system *sys, double theta, const double *y, ds_signals *s)
 {
     s->theta = theta;
     s->time = y[0];
     s->omega = sys->omega_index > 0 ? y[sys->omega_index] : sys->omega;
     s->alpha = sys->alpha;
+    s->range = NULL;
 }
 
 int ds_system_rhs(ds_system *sys, double theta, const double *y, double *dy)
@@ -67,8 +94,12 @@ int ds_system_rhs(ds_system *sys, double theta, const double *y, double *dy)
     ds_signals s;
     ds_system_signals(sys, theta, y, &s);
     sys->rhs_evals++;
-    if (!(s.omega > 0.0))
-        return isfinite(s.omega) ? DS_RHS_RETRY : DS_RHS_FATAL;
+    s.range = &sys->range;
+    sys->range.quantity = NULL;
+    if (!(s.omega > 0.0)) {
+        sys->fail_entry = -1;
+        return ds_out_of_range(&s, "crankshaft speed", "rad/s", s.omega, 0.0, INFINITY);
+    }
     dy[0] = 1.0 / s.omega;
     for (int i = 0; i < sys->count; i++) {
         const ds_system_entry *e = &sys->entries[i];
@@ -78,8 +109,12 @@ int ds_system_rhs(ds_system *sys, double theta, const double *y, double *dy)
     for (int i = 0; i < sys->count; i++) {
         const ds_system_entry *e = &sys->entries[i];
         int rc = e->ops->derivatives(e->self, &s, y + e->offset, dy + e->offset);
-        if (rc != 0)
+        if (rc != 0) {
+            sys->fail_entry = i;
+            if (s.range->quantity == NULL) /* a component that said nothing */
+                *s.range = (ds_range_report){"a derivative", "", NAN, NAN, NAN};
             return rc;
+        }
     }
     return 0;
 }

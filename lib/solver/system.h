@@ -25,7 +25,15 @@ typedef struct ds_system {
     double alpha;    /* crankshaft acceleration of the last evaluation [rad/s^2] */
     long rhs_evals;
     ds_error err;
+    /* The last failing evaluation: which entry (-1: the system itself)
+     * and what it found out of range. */
+    int fail_entry;
+    ds_range_report range;
 } ds_system;
+
+/* "cylinder 3: gas temperature 5210 K is outside 150..5000 K" for the
+ * last failing evaluation, into buf. */
+void ds_system_describe_failure(const ds_system *sys, char *buf, size_t size);
 
 void ds_system_init(ds_system *sys);
 void ds_system_release(ds_system *sys);

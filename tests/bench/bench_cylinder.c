@@ -56,7 +56,7 @@ int main(int argc, char **argv)
     ds_integrator_settings set = {stepper, defaults.rel_tol, defaults.abs_tol,
                                   defaults.max_step_deg * M_PI / 180.0};
     ds_integrator *in;
-    ds_error err;
+    ds_error err = {0};
     if (ds_integrator_new(&in, &sys, &set, &err) != DS_OK ||
         ds_integrator_start(in, 0.0, &err) != DS_OK ||
         ds_integrator_advance(in, 3 * 4 * M_PI, INFINITY, &err) != DS_OK) {

@@ -212,20 +212,22 @@ static void check_status(int st, const char *call)
     }
 }
 
-/* Queries (const handle: values, statistics, getters) return a status
- * but cannot record a message; their names are marked "(query)". */
+/* Every failing call on a valid handle records a message, queries on a
+ * const handle included (include/dieselsim/common.h). */
 static void check_message(const char *msg, const char *call, int st)
 {
-    if (strstr(call, "(query)") != NULL) {
-        return;
-    }
     if (msg == NULL || msg[0] == '\0') {
         fuzz_fail("%s failed (%d) with no last error", call, st);
     }
 }
 
+/* A valid follow-up call succeeds, or is refused by the run-state rule
+ * (include/dieselsim/engine.h) with its message. */
 static void expect_ok(int st, const char *call, const char *last_error)
 {
+    if (st == DS_ERR_STATE && strstr(last_error, "part of a started engine") != NULL) {
+        return;
+    }
     if (st != DS_OK) {
         fuzz_fail("follow-up %s failed (%d: %s)", call, st, last_error);
     }

@@ -16,7 +16,8 @@ from .enums import (CycleQuantity, CylinderValue, EngineCycle, EngineValue, Heat
                     TurboValue, WastegatePort, WastegateValue)
 from .errors import (CallbackError, DieselSimError, InvalidArgumentError, LibraryNotFoundError,
                      NotConvergedError, OutOfMemoryError, OverspeedError, SimulationError,
-                     StallError, StateError, SurgeError, UnknownNameError, VersionError)
+                     StallError, StateError, SurgeError, InterruptError, UnknownNameError,
+                     VersionError)
 
 __version__ = "%d.%d.%d" % REQUIRED_VERSION
 
@@ -31,7 +32,7 @@ __all__ = [
     "TurboValue", "WastegatePort", "WastegateValue",
     "DieselSimError", "LibraryNotFoundError", "InvalidArgumentError", "UnknownNameError",
     "VersionError", "OutOfMemoryError", "StateError", "SimulationError", "NotConvergedError",
-    "StallError", "OverspeedError", "SurgeError", "CallbackError",
+    "StallError", "OverspeedError", "SurgeError", "InterruptError", "CallbackError",
 ]
 
 

@@ -17,7 +17,7 @@ from .errors import LibraryNotFoundError, StateError, VersionError, error_for_st
 
 #: The library version this binding is written for (major, minor, patch):
 #: the library must have the same major version and be at least this one.
-REQUIRED_VERSION = (0, 1, 0)
+REQUIRED_VERSION = (0, 2, 0)
 
 _d = c_double
 _pd = POINTER(c_double)
@@ -215,6 +215,8 @@ _FUNCTIONS = {
     "ds_engine_save_state": (c_int, [_vp, _vp, c_size_t]),
     "ds_engine_restore_state": (c_int, [_vp, _vp, c_size_t]),
     "ds_engine_start": (c_int, [_vp, _d]),
+    "ds_engine_stop": (c_int, [_vp]),
+    "ds_engine_interrupt": (c_int, [_vp]),
     "ds_engine_advance_time": (c_int, [_vp, _d]),
     "ds_engine_advance_angle": (c_int, [_vp, _d]),
     "ds_engine_value": (c_int, [_vp, c_int, _pd]),

@@ -799,6 +799,17 @@ class Engine(_Handle):
     def start(self, speed_rpm):
         self._check(lib().ds_engine_start(self._h(), _real(speed_rpm, "speed_rpm")))
 
+    def stop(self):
+        """End the run: the components are released and may be rewired or
+        changed again; values need a new start()."""
+        self._check(lib().ds_engine_stop(self._h()))
+
+    def interrupt(self):
+        """Make a running advance_time()/advance_angle() (in another thread)
+        raise InterruptError at its next step; safe to call from any thread
+        while the engine is alive."""
+        self._check(lib().ds_engine_interrupt(self._h()))
+
     def advance_time(self, dt):
         """Advance by ``dt`` seconds (the co-simulation step).  The GIL is
         released while the library integrates."""

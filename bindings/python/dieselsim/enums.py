@@ -31,6 +31,7 @@ class Status(IntEnum):
     ERR_STALL = -12
     ERR_OVERSPEED = -13
     ERR_SURGE = -14
+    ERR_INTERRUPTED = -15
 
 
 class LogLevel(IntEnum):

@@ -67,6 +67,11 @@ class SurgeError(SimulationError):
     """A turbocharger stayed in compressor surge beyond its limit (DS_ERR_SURGE)."""
 
 
+class InterruptError(SimulationError):
+    """Engine.interrupt() stopped the call (DS_ERR_INTERRUPTED); the state of
+    the last accepted step stays readable and the next advance goes on."""
+
+
 class CallbackError(DieselSimError):
     """A callback asked to stop the run (DS_ERR_CALLBACK).  A callback that
     raises stops the run with its own exception instead."""
@@ -87,6 +92,7 @@ _BY_STATUS = {
     Status.ERR_STALL: StallError,
     Status.ERR_OVERSPEED: OverspeedError,
     Status.ERR_SURGE: SurgeError,
+    Status.ERR_INTERRUPTED: InterruptError,
 }
 
 

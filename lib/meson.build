@@ -27,6 +27,7 @@ libdieselsim_sources = files(
   'components/manifold.c',
   'components/turbocharger.c',
   'components/wastegate.c',
+  'core/clamp.c',
   'core/context.c',
   'core/error.c',
   'core/extremum.c',

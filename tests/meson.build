@@ -67,6 +67,14 @@ test('snapshot', snapshot_test, env: test_env, protocol: 'tap', suite: 'reliabil
 bad_input_test = executable('test_bad_input', 'test_bad_input.c',
                             dependencies: [dieselsim_dep, check_dep, m_dep])
 test('bad_input', bad_input_test, env: test_env, protocol: 'tap', suite: 'reliability')
+run_state_test = executable('test_run_state', 'test_run_state.c',
+                            dependencies: [dieselsim_dep, check_dep, m_dep, thread_dep])
+test('run_state', run_state_test, env: test_env, protocol: 'tap', suite: 'reliability',
+     timeout: 300)
+test('run_state_table', find_program('python3'),
+     args: [files('check-run-state-table.py'), src_root / 'include' / 'dieselsim',
+            files('test_run_state.c')],
+     suite: 'reliability')
 
 # Reliability (docs/reliability.md): the fuzz harnesses, and valgrind memcheck as a
 # test setup (`meson test --setup=valgrind --suite physics`, run by tests/run-sanitizers.sh).

@@ -130,14 +130,13 @@ static int op_accept_step(void *self, const ds_signals *s, const double *y)
     const double w = y[DS_CS_OMEGA];
     ds_extremum_push(&cs->omega, s->theta, w);
     if (w < cs->stall_omega)
-        return ds_fail(
-            &cs->err, DS_ERR_STALL,
-            "engine stalled: %.1f rpm is below the stall speed %.1f rpm at t = %.4f s",
-            w * 30.0 / M_PI, cs->stall_omega * 30.0 / M_PI, s->time);
+        return ds_fail(&cs->err, DS_ERR_STALL,
+                       "engine stalled: %g rpm is below the stall speed %g rpm at t = %.6g s",
+                       w * 30.0 / M_PI, cs->stall_rpm, s->time);
     if (w > cs->overspeed_omega)
         return ds_fail(&cs->err, DS_ERR_OVERSPEED,
-                       "engine overspeed: %.1f rpm is above the limit %.1f rpm at t = %.4f s",
-                       w * 30.0 / M_PI, cs->overspeed_omega * 30.0 / M_PI, s->time);
+                       "engine overspeed: %g rpm is above the limit %g rpm at t = %.6g s",
+                       w * 30.0 / M_PI, cs->overspeed_rpm, s->time);
     return DS_OK;
 }
 

@@ -30,6 +30,7 @@ typedef struct ds_crankshaft {
     double *alpha_out; /* where the system keeps alpha for the signals */
     double omega0;     /* initial speed [rad/s] */
     double stall_omega;
+    double stall_rpm, overspeed_rpm; /* the limits as set [rpm], for messages */
     double overspeed_omega;
     double work_scale; /* [J] */
     /* scratch of the last evaluation */

@@ -6,6 +6,7 @@
 #include "core/run_lock.h"
 
 #include "core/context.h"
+#include "core/clamp.h"
 #include "core/extremum.h"
 #include "core/options.h"
 #include "governor.h"
@@ -14,6 +15,7 @@
 #include "physics/friction.h"
 #include "physics/heat_transfer.h"
 #include "physics/kinematics.h"
+#include "physics/mixture_frozen.h"
 #include "physics/thermo.h"
 #include "physics/valve.h"
 #include "solver/integrator.h"
@@ -94,6 +96,8 @@ struct ds_cylinder {
     double run_stats[3];   /* steps, evaluations, events of the last periodic run */
     int have_run_stats;
     ds_cylinder_torque tq; /* scratch: torque terms of the last evaluation */
+    int number;            /* in its engine (1..), 0 in a periodic run: for messages */
+    ds_clamp clamp[3];     /* property-range clamps: T low, T high, F (core/clamp.h) */
 };
 
 /* ----- helpers ---------------------------------------------------------- */
@@ -125,12 +129,12 @@ static double burned_far(const double *y)
 
 /* Pressure from m, T, V with the gas constant's weak pressure dependence
  * (dissociation) linearised about a first estimate; u and R follow. */
-static void gas_state(const ds_cylinder *c, double m, double T, double V, double F,
-                      ds_gas_props *g, double *p)
+static int gas_state(const ds_cylinder *c, double m, double T, double V, double F,
+                     ds_gas_props *g, double *p)
 {
     const double k = m * T / V;
     const double p0 = 288.0 * k;
-    ds_thermo_props(T, p0, F, c->opts.dissociation, g);
+    const int clamps = ds_thermo_props(T, p0, F, c->opts.dissociation, g);
     /* Frozen gas (the usual case): R does not depend on p, no division. */
     const double p1 =
         g->dR_dp == 0.0 ? k * g->R : k * (g->R - g->dR_dp * p0) / (1.0 - k * g->dR_dp);
@@ -139,6 +143,7 @@ static void gas_state(const ds_cylinder *c, double m, double T, double V, double
     g->R += g->dR_dp * dp;
     g->h = g->u + g->R * T;
     *p = p1;
+    return clamps;
 }
 
 void ds_cylinder_gas_state(const ds_cylinder *c, double theta_local, const double *y, double *p,
@@ -193,6 +198,11 @@ void ds_cylinder_release(ds_cylinder *c, const void *owner)
         c->owner = NULL;
 }
 
+void ds_cylinder_set_number(ds_cylinder *c, int number)
+{
+    c->number = number;
+}
+
 void ds_cylinder_set_phase(ds_cylinder *c, double phase)
 {
     c->phase = phase;
@@ -223,7 +233,15 @@ static int evaluate(ds_cylinder *c, const ds_signals *s, const double *y, double
     const double ma = m - mfb, F = mfb / ma;
     ds_gas_props g;
     double p;
-    gas_state(c, m, T, k.v, F, &g, &p);
+    const int clamps = gas_state(c, m, T, k.v, F, &g, &p);
+    if (clamps != 0) { /* counted here, logged after the step (core/clamp.h) */
+        if (clamps & DS_THERMO_CLAMP_T_LOW)
+            ds_clamp_hit(&c->clamp[0], T, DS_THERMO_T_MIN);
+        if (clamps & DS_THERMO_CLAMP_T_HIGH)
+            ds_clamp_hit(&c->clamp[1], T, DS_THERMO_T_MAX);
+        if (clamps & DS_THERMO_CLAMP_F)
+            ds_clamp_hit(&c->clamp[2], F, 3.0 * DS_FAR_STOIC);
+    }
 
     /* Valve flows [kg/s], positive into the cylinder, with the upstream
      * stream's enthalpy and composition. */
@@ -384,6 +402,8 @@ static void op_state_scale(const void *self, double *scale)
 static int op_initial_state(void *self, const ds_signals *s, double *y)
 {
     ds_cylinder *c = self;
+    for (int i = 0; i < 3; i++)
+        ds_clamp_reset(&c->clamp[i]);
     if (c->port[0] == NULL || c->port[1] == NULL)
         return ds_fail(&c->err, DS_ERR_STATE, "cylinder: %s port is not connected",
                        c->port[0] == NULL ? "intake" : "exhaust");
@@ -644,6 +664,17 @@ static int op_accept_step(void *self, const ds_signals *s, const double *y)
     }
     ds_extremum_push(&q->pk_p, local, c->now.p);
     ds_extremum_push(&q->pk_t, local, c->now.T);
+    if (c->clamp[0].count + c->clamp[1].count + c->clamp[2].count > 0) {
+        char who[24];
+        ds_format(who, sizeof who, c->number > 0 ? "cylinder %d" : "cylinder", c->number);
+        ds_clamp_report(c->ctx, &c->clamp[0], who,
+                        "gas temperature below the property range:", DS_THERMO_T_MIN, "K");
+        ds_clamp_report(c->ctx, &c->clamp[1], who,
+                        "gas temperature above the property range:", DS_THERMO_T_MAX, "K");
+        ds_clamp_report(c->ctx, &c->clamp[2], who,
+                        "burned-fuel/air ratio above the property range:", 3.0 * DS_FAR_STOIC,
+                        "");
+    }
     if (c->observer != NULL && c->observer(c, local / DEG, s->time, c->observer_user) != 0)
         return ds_fail(&c->err, DS_ERR_CALLBACK,
                        "the observer asked to stop at cylinder crank angle %.3f deg",

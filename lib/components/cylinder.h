@@ -63,6 +63,10 @@ void ds_cylinder_set_run_stats(ds_cylinder *cyl, double steps, double evals, dou
 int ds_cylinder_claim(ds_cylinder *cyl, const void *owner);
 void ds_cylinder_release(ds_cylinder *cyl, const void *owner);
 
+/* The cylinder's number in its engine (1..), 0 for a run on its own; it
+ * names the cylinder in messages. */
+void ds_cylinder_set_number(ds_cylinder *cyl, int number);
+
 /* Offset of the cylinder's local angle from the reference angle [rad]. */
 void ds_cylinder_set_phase(ds_cylinder *cyl, double phase);
 

@@ -4,6 +4,7 @@
 
 #include "core/run_lock.h"
 
+#include "core/clamp.h"
 #include "core/context.h"
 #include "manifold.h"
 
@@ -23,6 +24,7 @@ struct ds_governor {
     ds_context *ctx;
     ds_error err;
     ds_run_lock lock; /* held while part of a started engine */
+    ds_clamp clamp;   /* callback fuel outside 0..MAX_FUEL */
     int mode;
     double constant;
     double t0, duration, fmin, fmax;
@@ -387,6 +389,8 @@ static int command(ds_governor *g, double time, double rpm, double integral, dou
         double air = g->smoke_ve * im->rho * g->smoke_vd / (1.0 + im->F);
         f = fmin(f, air / g->smoke_afr);
     }
+    if (g->mode == MODE_CALLBACK && (f < 0.0 || f > MAX_FUEL))
+        ds_clamp_hit(&g->clamp, f, f < 0.0 ? 0.0 : MAX_FUEL); /* logged after the step */
     f = fmin(fmax(f, 0.0), MAX_FUEL);
     *held = f != unlimited;
     *fuel = f;
@@ -444,6 +448,7 @@ static int op_initial_state(void *self, const ds_signals *s, double *y)
     y[0] = 0.0;
     g->integral = 0.0;
     g->saturated = 0;
+    ds_clamp_reset(&g->clamp);
     return DS_OK;
 }
 
@@ -480,6 +485,10 @@ static int op_accept_step(void *self, const ds_signals *s, const double *y)
     ds_governor *g = self;
     (void)s;
     g->integral = y[0];
+    if (g->clamp.count > 0)
+        ds_clamp_report(g->ctx, &g->clamp, "governor",
+                        "fuel callback's command outside 0..1e-3 kg:",
+                        g->clamp.worst < 0.0 ? 0.0 : MAX_FUEL, "kg");
     return DS_OK;
 }
 

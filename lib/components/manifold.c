@@ -191,6 +191,20 @@ static int op_initial_state(void *self, const ds_signals *s, double *y)
     y[DS_PL_TEMPERATURE] = m->initial.T;
     m->gas = m->initial;
     m->mass = mass;
+    ds_clamp_reset(&m->clamp[0]);
+    return DS_OK;
+}
+
+/* Logs the property clamp counted in prepare() (core/clamp.h). */
+static int op_accept_step(void *self, const ds_signals *s, const double *y)
+{
+    ds_manifold *m = self;
+    (void)s;
+    (void)y;
+    if (m->clamp[0].count > 0)
+        ds_clamp_report(
+            m->ctx, &m->clamp[0], "plenum", "gas temperature outside the property range:",
+            m->clamp[0].worst < DS_THERMO_T_MIN ? DS_THERMO_T_MIN : DS_THERMO_T_MAX, "K");
     return DS_OK;
 }
 
@@ -206,7 +220,10 @@ static void op_prepare(void *self, const ds_signals *s, const double *y)
     if (mass > 0.0 && T > 0.0) {
         const double F = mfb / (mass - mfb);
         ds_gas_props g;
-        ds_thermo_props(T, 1e5, F, 0, &g);
+        const int clamps = ds_thermo_props(T, 1e5, F, 0, &g);
+        if (clamps & (DS_THERMO_CLAMP_T_LOW | DS_THERMO_CLAMP_T_HIGH))
+            ds_clamp_hit(&m->clamp[0], T,
+                         clamps & DS_THERMO_CLAMP_T_LOW ? DS_THERMO_T_MIN : DS_THERMO_T_MAX);
         const double p = mass * g.R * T / m->volume;
         m->gas = (ds_gas_view){p, T, F, g.R, g.gamma, g.h, g.cp, mass / m->volume};
         m->u = g.u;
@@ -268,6 +285,6 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
 }
 
 const ds_component_ops ds_plenum_ops = {
-    "plenum", op_state_size, op_state_scale, op_initial_state, op_prepare, op_derivatives, NULL,
-    NULL,     NULL,          NULL,           op_error,         op_data,
+    "plenum", op_state_size, op_state_scale, op_initial_state, op_prepare, op_derivatives,
+    NULL,     NULL,          NULL,           op_accept_step,   op_error,   op_data,
 };

@@ -5,6 +5,7 @@
 
 #include "dieselsim/manifold.h"
 #include "component.h"
+#include "core/clamp.h"
 #include "core/context.h"
 #include "core/run_lock.h"
 #include "physics/thermo.h"
@@ -32,7 +33,8 @@ struct ds_manifold {
     int refs;
     ds_context *ctx;
     ds_error err;
-    ds_run_lock lock; /* plenum: one started engine; prescribed: readers */
+    ds_run_lock lock;  /* plenum: one started engine; prescribed: readers */
+    ds_clamp clamp[1]; /* plenum gas temperature outside the property range */
     int kind;
     ds_gas_view gas; /* the current evaluation's (prescribed: the set state) */
     ds_gas_view initial;

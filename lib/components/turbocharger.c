@@ -4,12 +4,14 @@
 
 #include "core/run_lock.h"
 
+#include "core/clamp.h"
 #include "core/context.h"
 #include "core/options.h"
 #include "manifold.h"
 #include "physics/thermo.h"
 #include "physics/turbomachine.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -33,6 +35,7 @@ struct ds_turbocharger {
     ds_context *ctx;
     ds_error err;
     ds_run_lock lock; /* held while part of a started engine */
+    ds_clamp clamp;   /* shaft speed below MIN_OMEGA, evaluated at the floor */
     ds_turbocharger_options opts;
     ds_turbine turbine;
     ds_compressor_map *map;
@@ -204,8 +207,15 @@ int ds_turbocharger_load_compressor_map(ds_turbocharger *tc, const char *path)
         fclose(f);
         return ds_fail(&tc->err, DS_ERR_NOMEM, "out of memory reading \"%s\"", path);
     }
+    errno = 0;
     size_t n = fread(buf, 1, MAP_FILE_MAX + 1, f);
+    const int read_error = ferror(f) ? errno : 0;
     fclose(f);
+    if (read_error != 0 || (n == 0 && errno != 0)) {
+        free(buf);
+        return ds_fail(&tc->err, DS_ERR_INVALID, "\"%s\" cannot be read: %s", path,
+                       read_error == EISDIR ? "it is a directory" : "read error");
+    }
     if (n > MAP_FILE_MAX) {
         free(buf);
         return ds_fail(&tc->err, DS_ERR_INVALID, "\"%s\" is larger than %d bytes", path,
@@ -360,6 +370,7 @@ static int op_initial_state(void *self, const ds_signals *s, double *y)
     tc->omega = y[TC_OMEGA];
     tc->mass_c = tc->mass_t = tc->surge_time = 0.0;
     memset(&tc->out, 0, sizeof tc->out);
+    ds_clamp_reset(&tc->clamp);
     return DS_OK;
 }
 
@@ -367,6 +378,8 @@ static int op_derivatives(void *self, const ds_signals *s, const double *y, doub
 {
     ds_turbocharger *tc = self;
     const double w = fmax(y[TC_OMEGA], MIN_OMEGA);
+    if (y[TC_OMEGA] < MIN_OMEGA)
+        ds_clamp_hit(&tc->clamp, y[TC_OMEGA], MIN_OMEGA);
     tc_out o;
     evaluate(tc, w, &o);
     const double inv_w = 1.0 / s->omega;
@@ -398,6 +411,10 @@ static int op_accept_step(void *self, const ds_signals *s, const double *y)
     tc->mass_t = y[TC_MASS_T];
     tc->surge_time = y[TC_SURGE_TIME];
     evaluate(tc, fmax(y[TC_OMEGA], MIN_OMEGA), &tc->out);
+    if (tc->clamp.count > 0)
+        ds_clamp_report(tc->ctx, &tc->clamp, "turbocharger",
+                        "shaft speed below the map's floor, evaluated at the floor:",
+                        MIN_OMEGA * RPM, "rpm");
     if (tc->out.surge && tc->surge_time >= tc->surge_limit)
         return ds_fail(&tc->err, DS_ERR_SURGE,
                        "turbocharger compressor in surge for %.4f s (limit %.4f s) at t = "

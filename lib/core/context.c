@@ -105,7 +105,7 @@ void ds_log(ds_context *ctx, int level, const char *fmt, ...)
     char buf[DS_ERROR_MESSAGE_MAX];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    ds_vformat(buf, sizeof buf, fmt, ap);
     va_end(ap);
     ctx->log_fn(level, buf, ctx->log_user);
 }

@@ -22,7 +22,7 @@ static int shortest_g(char *out, size_t size, double x)
  * to snprintf with its argument, and formats a bare %g itself.  Handles
  * the conversions the library uses (d i u x X c s f e g p % with the
  * flags, width, precision and the l, ll, z length modifiers). */
-static void vformat(char *buf, size_t size, const char *fmt, va_list ap)
+void ds_vformat(char *buf, size_t size, const char *fmt, va_list ap)
 {
     size_t len = 0;
     char spec[32];
@@ -142,7 +142,7 @@ void ds_format(char *buf, size_t size, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vformat(buf, size, fmt, ap);
+    ds_vformat(buf, size, fmt, ap);
     va_end(ap);
 }
 
@@ -166,7 +166,7 @@ int ds_fail(ds_error *e, int status, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vformat(e->message, sizeof e->message, fmt, ap);
+    ds_vformat(e->message, sizeof e->message, fmt, ap);
     va_end(ap);
     record(e, status);
     return status;
@@ -177,7 +177,7 @@ int ds_fail_query(const ds_error *ce, int status, const char *fmt, ...)
     ds_error *e = (ds_error *)(uintptr_t)ce;
     va_list ap;
     va_start(ap, fmt);
-    vformat(e->message, sizeof e->message, fmt, ap);
+    ds_vformat(e->message, sizeof e->message, fmt, ap);
     va_end(ap);
     record(e, status);
     return status;

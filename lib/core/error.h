@@ -12,6 +12,8 @@
 #include "dieselsim/common.h"
 
 #include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
 
 #define DS_ERROR_MESSAGE_MAX 256
 
@@ -55,6 +57,7 @@ int ds_ok(ds_error *e);
 int ds_error_copy(ds_error *dst, const ds_error *src);
 
 /* Formats like vsnprintf with the %g rule of ds_fail. */
+void ds_vformat(char *buf, size_t size, const char *fmt, va_list ap);
 void ds_format(char *buf, size_t size, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))

@@ -379,6 +379,7 @@ int ds_engine_set_stall_speed(ds_engine *e, double rpm)
         return ds_fail(&e->err, DS_ERR_INVALID, "rpm = %g is outside 1..5000", rpm);
     e->stall_rpm = rpm;
     e->cs.stall_omega = rpm * M_PI / 30.0;
+    e->cs.stall_rpm = rpm;
     return ds_ok(&e->err);
 }
 
@@ -392,6 +393,7 @@ int ds_engine_set_overspeed(ds_engine *e, double rpm)
                        e->stall_rpm);
     e->overspeed_rpm = rpm;
     e->cs.overspeed_omega = rpm * M_PI / 30.0;
+    e->cs.overspeed_rpm = rpm;
     return ds_ok(&e->err);
 }
 
@@ -618,6 +620,7 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
     double vd = 0.0;
     for (int i = 0; i < e->n; i++) {
         ds_cylinder_set_phase(e->cyl[i], -e->delay[i]);
+        ds_cylinder_set_number(e->cyl[i], i + 1);
         vd += ds_cylinder_displacement(e->cyl[i]);
     }
     ds_crankshaft *cs = &e->cs;
@@ -629,6 +632,8 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
     cs->alpha_out = &e->sys.alpha;
     cs->omega0 = speed_rpm * M_PI / 30.0;
     cs->stall_omega = e->stall_rpm * M_PI / 30.0;
+    cs->stall_rpm = e->stall_rpm;
+    cs->overspeed_rpm = e->overspeed_rpm;
     cs->overspeed_omega = e->overspeed_rpm * M_PI / 30.0;
     cs->work_scale = 1e6 * vd;
 

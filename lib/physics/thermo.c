@@ -8,9 +8,6 @@
 #include "mixture_frozen.h"
 #include "thermo.h"
 
-#define DS_THERMO_T_MIN 200.0
-#define DS_THERMO_T_MAX 4000.0
-
 /* Trilinear interpolation of the correction and its gradient. */
 static void ds_dissoc_interp(double T, double lnp, double phi, double v[2], double dT[2],
                              double dlnp[2], double dphi[2])
@@ -69,8 +66,11 @@ static void ds_dissoc_interp(double T, double lnp, double phi, double v[2], doub
     }
 }
 
-void ds_thermo_props(double T, double p, double F, int dissociation, ds_gas_props *out)
+int ds_thermo_props(double T, double p, double F, int dissociation, ds_gas_props *out)
 {
+    int clamps = T < DS_THERMO_T_MIN   ? DS_THERMO_CLAMP_T_LOW
+                 : T > DS_THERMO_T_MAX ? DS_THERMO_CLAMP_T_HIGH
+                                       : 0;
     const ds_mix_blocks *mb = &ds_mix_blocks_table;
     const double Ru = DS_R_UNIVERSAL;
     const double Tc =
@@ -79,6 +79,7 @@ void ds_thermo_props(double T, double p, double F, int dissociation, ds_gas_prop
         F = 0.0;
     } else if (F > 3.0 * DS_FAR_STOIC) {
         F = 3.0 * DS_FAR_STOIC;
+        clamps |= DS_THERMO_CLAMP_F;
     }
     const double nf = F * (1.0 / DS_FUEL_M);
     const int rg = F > DS_FAR_STOIC ? DS_MIX_RICH : DS_MIX_LEAN;
@@ -153,4 +154,5 @@ void ds_thermo_props(double T, double p, double F, int dissociation, ds_gas_prop
     out->dR_dT = dR_dT;
     out->dR_dp = dR_dp;
     out->dR_dF = dR_dF;
+    return clamps;
 }

@@ -41,11 +41,24 @@ double ds_thermo_stoich_far(void);
 /* Molar mass of the surrogate [kg/mol]. */
 double ds_thermo_fuel_molar_mass(void);
 
+/* The temperature range of the property polynomials [K]; outside it the
+ * properties are held (see ds_thermo_props). */
+#define DS_THERMO_T_MIN 200.0
+#define DS_THERMO_T_MAX 4000.0
+
+/* Which range limits ds_thermo_props() applied (a bit mask). */
+enum {
+    DS_THERMO_CLAMP_T_LOW = 1,  /* T below DS_THERMO_T_MIN: cv, R held, u continued linearly */
+    DS_THERMO_CLAMP_T_HIGH = 2, /* T above DS_THERMO_T_MAX: likewise */
+    DS_THERMO_CLAMP_F = 4       /* F above 3 F_s: properties of F = 3 F_s */
+};
+
 /* Properties at temperature T [K] (200..4000, clamped, documented), pressure
  * p [Pa] and burned-fuel/air ratio F [-] (0..3 F_s).  dissociation != 0
  * applies the equilibrium correction above DS_THERMO_T_FROZEN.  No
- * allocation; at most one log call. */
-void ds_thermo_props(double T, double p, double F, int dissociation, ds_gas_props *out);
+ * allocation; at most one log call.  Returns the DS_THERMO_CLAMP_* bits of
+ * the limits it applied (0 inside the ranges), for the caller to count. */
+int ds_thermo_props(double T, double p, double F, int dissociation, ds_gas_props *out);
 
 /* Absolute specific enthalpy [J/kg] of liquid fuel at T_fuel [K] such that
  * burning 1 kg of it in air at 298.15 K to frozen products with water as

@@ -105,6 +105,7 @@ int ds_cylinder_run_periodic(ds_cylinder *cyl, double speed_rpm, const ds_run_op
     ds_system_init(&sys);
     sys.omega = speed_rpm * M_PI / 30.0;
     ds_cylinder_set_phase(cyl, 0.0);
+    ds_cylinder_set_number(cyl, 0);
     rc = ds_system_add(&sys, &ds_cylinder_ops, cyl);
     if (rc == DS_OK)
         rc = ds_system_finalize(&sys);

@@ -1,0 +1,664 @@
+/* Run-state integrity (include/dieselsim/engine.h, the run-state rule): what
+ * a caller does to the components of a started engine can never silently
+ * change or corrupt the run; snapshots refuse any corruption; a long call
+ * can be interrupted from another thread; clamps reach the log handler;
+ * messages state the value and the bound. */
+#include <check.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "dieselsim/dieselsim.h"
+#include "testing.h"
+
+#include "../examples/ddc60_engine.h"
+
+/* The turbocharged DDC Series 60 with a PI governor: every kind of
+ * component, and a spare plenum that is not part of the engine. */
+typedef struct world {
+    ddc60 d;
+    ds_governor *gov;
+    ds_manifold *spare;
+} world;
+
+static void world_open(world *w)
+{
+    ck_assert_int_eq(ddc60_open(&w->d, DDC60_TURBO, DDC60_LOAD_INERTIA), DS_OK);
+    ck_assert_int_eq(ds_governor_new(&w->gov, w->d.ctx), DS_OK);
+    ds_governor_set_pi(w->gov, 1600.0, 0.4e-6, 1.0e-6, 80e-6);
+    ds_governor_set_full_load_ddc60(w->gov);
+    ck_assert_int_eq(ds_engine_set_governor(w->d.eng, w->gov), DS_OK);
+    ds_drivetrain_set_load_torque(w->d.dt, 400.0);
+    w->spare = ddc60_plenum(w->d.ctx, 1e-3, 2.6e5, 320.0, 0.0);
+    ck_assert_ptr_nonnull(w->spare);
+    ck_assert_int_eq(ds_engine_start(w->d.eng, 1200.0), DS_OK);
+}
+
+static void world_close(world *w)
+{
+    ds_manifold_free(w->spare);
+    ds_governor_free(w->gov);
+    ddc60_close(&w->d);
+}
+
+static unsigned char *snapshot(ds_engine *eng, size_t *size)
+{
+    ck_assert_int_eq(ds_engine_state_size(eng, size), DS_OK);
+    unsigned char *buf = malloc(*size);
+    ck_assert_ptr_nonnull(buf);
+    ck_assert_int_eq(ds_engine_save_state(eng, buf, *size), DS_OK);
+    return buf;
+}
+
+static void advance(ds_engine *eng, double dt)
+{
+    int rc = ds_engine_advance_time(eng, dt);
+    ck_assert_msg(rc == DS_OK, "advance failed: %s", ds_engine_last_error(eng));
+}
+
+/* ----- the rule, walked over every public mutating function ----------------- */
+
+static int load_fn(double omega, double time, double *torque, void *user)
+{
+    (void)omega, (void)time, (void)user;
+    *torque = 400.0;
+    return 0;
+}
+
+static int fuel_fn(double time, double rpm, double *fuel, void *user)
+{
+    (void)time, (void)rpm, (void)user;
+    *fuel = 100e-6;
+    return 0;
+}
+
+static int observer_fn(const ds_cylinder *c, double deg, double t, void *user)
+{
+    (void)c, (void)deg, (void)t, (void)user;
+    return 0;
+}
+
+static int sampler_fn(ds_engine *e, void *user)
+{
+    (void)e, (void)user;
+    return 0;
+}
+
+static const double lift[2] = {0.0, 0.3}, cf[2] = {0.0, 0.6};
+static const double curve_rpm[2] = {1000.0, 2100.0}, curve_fuel[2] = {150e-6, 182e-6};
+static const double sched_t[2] = {0.0, 10.0}, sched_q[2] = {400.0, 400.0};
+static const double poly[2] = {0.0, 1.0};
+static const int order6[6] = {1, 5, 3, 6, 2, 4};
+
+/* One public function that changes a handle, called with valid arguments;
+ * structural ones must be refused with DS_ERR_STATE while started. */
+typedef struct mutator {
+    const char *name;
+    int refused; /* 1: DS_ERR_STATE while started; 0: an input, allowed */
+    int (*call)(world *w);
+    const char *(*message)(world *w);
+} mutator;
+
+#define CYL(w, k) ds_engine_cylinder((w)->d.eng, (k))
+#define MSG_CYL   msg_cyl
+static const char *msg_cyl(world *w)
+{
+    return ds_cylinder_last_error(CYL(w, 2));
+}
+static const char *msg_engine(world *w)
+{
+    return ds_engine_last_error(w->d.eng);
+}
+static const char *msg_intake(world *w)
+{
+    return ds_manifold_last_error(w->d.intake);
+}
+static const char *msg_ambient(world *w)
+{
+    return ds_manifold_last_error(w->d.ambient);
+}
+static const char *msg_tc(world *w)
+{
+    return ds_turbocharger_last_error(w->d.tc);
+}
+static const char *msg_wg(world *w)
+{
+    return ds_wastegate_last_error(w->d.wg);
+}
+static const char *msg_gov(world *w)
+{
+    return ds_governor_last_error(w->gov);
+}
+static const char *msg_dt(world *w)
+{
+    return ds_drivetrain_last_error(w->d.dt);
+}
+static const char *msg_ctx(world *w)
+{
+    return ds_context_last_error(w->d.ctx);
+}
+
+#define ROW(fn, refused, msg, body)                                                            \
+    static int call_##fn(world *w)                                                             \
+    {                                                                                          \
+        return body;                                                                           \
+    }
+/* cylinder */
+ROW(ds_cylinder_connect, 1, msg_cyl, ds_cylinder_connect(CYL(w, 2), DS_PORT_INTAKE, w->spare))
+ROW(ds_cylinder_set_port_enabled, 1, msg_cyl,
+    ds_cylinder_set_port_enabled(CYL(w, 2), DS_PORT_INTAKE, 0))
+ROW(ds_cylinder_set_flow_coefficients, 1, msg_cyl,
+    ds_cylinder_set_flow_coefficients(CYL(w, 2), DS_PORT_EXHAUST, 2, lift, cf))
+ROW(ds_cylinder_run_periodic, 1, msg_cyl,
+    ds_cylinder_run_periodic(CYL(w, 2), 1500.0, NULL, NULL))
+ROW(ds_cylinder_set_fuel, 0, msg_cyl, ds_cylinder_set_fuel(CYL(w, 2), 100e-6))
+ROW(ds_cylinder_set_observer, 0, msg_cyl,
+    ds_cylinder_set_observer(CYL(w, 2), observer_fn, NULL))
+/* manifolds */
+ROW(ds_manifold_set_state_plenum, 1, msg_intake,
+    ds_manifold_set_state(w->d.intake, 3e5, 330.0, 0.0))
+ROW(ds_manifold_set_volume, 1, msg_intake, ds_manifold_set_volume(w->d.intake, 0.05))
+ROW(ds_manifold_set_state, 0, msg_ambient,
+    ds_manifold_set_state(w->d.ambient, 0.98e5, 300.0, 0.0))
+ROW(ds_manifold_set_wall, 0, msg_intake, ds_manifold_set_wall(w->d.intake, 10.0, 330.0))
+/* turbocharger */
+ROW(ds_turbocharger_connect, 1, msg_tc,
+    ds_turbocharger_connect(w->d.tc, DS_TC_COMPRESSOR_OUT, w->spare))
+ROW(ds_turbocharger_load_compressor_map, 1, msg_tc,
+    ds_turbocharger_load_compressor_map(w->d.tc, "examples/maps/ddc60_compressor.csv"))
+ROW(ds_turbocharger_set_compressor_map, 1, msg_tc,
+    ds_turbocharger_set_compressor_map(w->d.tc, "speed_rpm,pressure_ratio,mass_flow,eff\n"))
+ROW(ds_turbocharger_set_surge_limit, 0, msg_tc, ds_turbocharger_set_surge_limit(w->d.tc, 10.0))
+/* wastegate */
+ROW(ds_wastegate_connect, 1, msg_wg, ds_wastegate_connect(w->d.wg, DS_WG_OUTLET, w->spare))
+ROW(ds_wastegate_set_actuator, 1, msg_wg,
+    ds_wastegate_set_actuator(w->d.wg, w->spare, 2.0e5, 0.2e5))
+ROW(ds_wastegate_set_opening, 0, msg_wg, ds_wastegate_set_opening(w->d.wg, 0.3))
+/* governor */
+ROW(ds_governor_set_constant, 1, msg_gov, ds_governor_set_constant(w->gov, 100e-6))
+ROW(ds_governor_set_step, 1, msg_gov, ds_governor_set_step(w->gov, 1.0, 50e-6, 150e-6))
+ROW(ds_governor_set_ramp, 1, msg_gov, ds_governor_set_ramp(w->gov, 1.0, 1.0, 50e-6, 150e-6))
+ROW(ds_governor_set_polynomial, 1, msg_gov,
+    ds_governor_set_polynomial(w->gov, 1.0, 1.0, 50e-6, 150e-6, 2, poly))
+ROW(ds_governor_set_pi, 1, msg_gov, ds_governor_set_pi(w->gov, 1700.0, 0.4e-6, 1e-6, 80e-6))
+ROW(ds_governor_set_callback, 1, msg_gov, ds_governor_set_callback(w->gov, fuel_fn, NULL))
+ROW(ds_governor_set_full_load, 1, msg_gov,
+    ds_governor_set_full_load(w->gov, 2, curve_rpm, curve_fuel))
+ROW(ds_governor_set_full_load_ddc60, 1, msg_gov, ds_governor_set_full_load_ddc60(w->gov))
+ROW(ds_governor_set_droop, 1, msg_gov, ds_governor_set_droop(w->gov, 2100.0, 2300.0))
+ROW(ds_governor_set_smoke_limit, 1, msg_gov,
+    ds_governor_set_smoke_limit(w->gov, 22.0, 0.9, 12.7e-3 / 6.0, w->d.intake))
+ROW(ds_governor_set_setpoint, 0, msg_gov, ds_governor_set_setpoint(w->gov, 1650.0))
+ROW(ds_governor_fuel, 0, msg_gov, ds_governor_fuel(w->gov, 0.1, 1500.0, &(double){0}))
+/* drivetrain */
+ROW(ds_drivetrain_set_engine_inertia, 1, msg_dt, ds_drivetrain_set_engine_inertia(w->d.dt, 5.0))
+ROW(ds_drivetrain_set_load_inertia, 0, msg_dt, ds_drivetrain_set_load_inertia(w->d.dt, 20.0))
+ROW(ds_drivetrain_set_vehicle, 0, msg_dt,
+    ds_drivetrain_set_vehicle(w->d.dt, 15000.0, 0.5, 50.0))
+ROW(ds_drivetrain_set_gears, 0, msg_dt, ds_drivetrain_set_gears(w->d.dt, 3.0, 3.5, 1.0))
+ROW(ds_drivetrain_set_load_torque, 0, msg_dt, ds_drivetrain_set_load_torque(w->d.dt, 450.0))
+ROW(ds_drivetrain_set_load_schedule, 0, msg_dt,
+    ds_drivetrain_set_load_schedule(w->d.dt, 2, sched_t, sched_q))
+ROW(ds_drivetrain_set_load_callback, 0, msg_dt,
+    ds_drivetrain_set_load_callback(w->d.dt, load_fn, NULL))
+ROW(ds_drivetrain_load_torque, 0, msg_dt,
+    ds_drivetrain_load_torque(w->d.dt, 150.0, 0.1, &(double){0}))
+/* engine */
+ROW(ds_engine_add_cylinder, 1, msg_engine, ds_engine_add_cylinder(w->d.eng, CYL(w, 2), 0.0))
+ROW(ds_engine_set_firing_order, 1, msg_engine, ds_engine_set_firing_order(w->d.eng, 6, order6))
+ROW(ds_engine_set_drivetrain, 1, msg_engine, ds_engine_set_drivetrain(w->d.eng, w->d.dt))
+ROW(ds_engine_add_turbocharger, 1, msg_engine, ds_engine_add_turbocharger(w->d.eng, w->d.tc))
+ROW(ds_engine_add_wastegate, 1, msg_engine, ds_engine_add_wastegate(w->d.eng, w->d.wg))
+ROW(ds_engine_set_governor, 1, msg_engine, ds_engine_set_governor(w->d.eng, w->gov))
+ROW(ds_engine_set_run_options, 1, msg_engine, ds_engine_set_run_options(w->d.eng, NULL))
+ROW(ds_engine_set_fuel, 0, msg_engine, ds_engine_set_fuel(w->d.eng, 120e-6))
+ROW(ds_engine_set_stall_speed, 0, msg_engine, ds_engine_set_stall_speed(w->d.eng, 60.0))
+ROW(ds_engine_set_overspeed, 0, msg_engine, ds_engine_set_overspeed(w->d.eng, 5000.0))
+ROW(ds_engine_set_sampler, 0, msg_engine,
+    ds_engine_set_sampler(w->d.eng, sampler_fn, 1.0, NULL))
+ROW(ds_engine_record_csv, 0, msg_engine, ds_engine_record_csv(w->d.eng, NULL, 1.0))
+ROW(ds_engine_interrupt, 0, msg_engine, ds_engine_interrupt(w->d.eng))
+ROW(ds_context_set_log_handler, 0, msg_ctx,
+    ds_context_set_log_handler(w->d.ctx, NULL, DS_LOG_WARNING, NULL))
+#undef ROW
+
+#define ENTRY(fn, refused, msg)                                                                \
+    {                                                                                          \
+#fn, refused, call_##fn, msg                                                           \
+    }
+static const mutator mutators[] = {
+    ENTRY(ds_cylinder_connect, 1, msg_cyl),
+    ENTRY(ds_cylinder_set_port_enabled, 1, msg_cyl),
+    ENTRY(ds_cylinder_set_flow_coefficients, 1, msg_cyl),
+    ENTRY(ds_cylinder_run_periodic, 1, msg_cyl),
+    ENTRY(ds_manifold_set_state_plenum, 1, msg_intake),
+    ENTRY(ds_manifold_set_volume, 1, msg_intake),
+    ENTRY(ds_turbocharger_connect, 1, msg_tc),
+    ENTRY(ds_turbocharger_load_compressor_map, 1, msg_tc),
+    ENTRY(ds_turbocharger_set_compressor_map, 1, msg_tc),
+    ENTRY(ds_wastegate_connect, 1, msg_wg),
+    ENTRY(ds_wastegate_set_actuator, 1, msg_wg),
+    ENTRY(ds_governor_set_constant, 1, msg_gov),
+    ENTRY(ds_governor_set_step, 1, msg_gov),
+    ENTRY(ds_governor_set_ramp, 1, msg_gov),
+    ENTRY(ds_governor_set_polynomial, 1, msg_gov),
+    ENTRY(ds_governor_set_pi, 1, msg_gov),
+    ENTRY(ds_governor_set_callback, 1, msg_gov),
+    ENTRY(ds_governor_set_full_load, 1, msg_gov),
+    ENTRY(ds_governor_set_full_load_ddc60, 1, msg_gov),
+    ENTRY(ds_governor_set_droop, 1, msg_gov),
+    ENTRY(ds_governor_set_smoke_limit, 1, msg_gov),
+    ENTRY(ds_drivetrain_set_engine_inertia, 1, msg_dt),
+    ENTRY(ds_engine_add_cylinder, 1, msg_engine),
+    ENTRY(ds_engine_set_firing_order, 1, msg_engine),
+    ENTRY(ds_engine_set_drivetrain, 1, msg_engine),
+    ENTRY(ds_engine_add_turbocharger, 1, msg_engine),
+    ENTRY(ds_engine_add_wastegate, 1, msg_engine),
+    ENTRY(ds_engine_set_governor, 1, msg_engine),
+    ENTRY(ds_engine_set_run_options, 1, msg_engine),
+    /* inputs: allowed during a run */
+    ENTRY(ds_cylinder_set_fuel, 0, msg_cyl),
+    ENTRY(ds_cylinder_set_observer, 0, msg_cyl),
+    ENTRY(ds_manifold_set_state, 0, msg_ambient),
+    ENTRY(ds_manifold_set_wall, 0, msg_intake),
+    ENTRY(ds_turbocharger_set_surge_limit, 0, msg_tc),
+    ENTRY(ds_wastegate_set_opening, 0, msg_wg),
+    ENTRY(ds_governor_set_setpoint, 0, msg_gov),
+    ENTRY(ds_governor_fuel, 0, msg_gov),
+    ENTRY(ds_drivetrain_set_load_inertia, 0, msg_dt),
+    ENTRY(ds_drivetrain_set_vehicle, 0, msg_dt),
+    ENTRY(ds_drivetrain_set_gears, 0, msg_dt),
+    ENTRY(ds_drivetrain_set_load_torque, 0, msg_dt),
+    ENTRY(ds_drivetrain_set_load_schedule, 0, msg_dt),
+    ENTRY(ds_drivetrain_set_load_callback, 0, msg_dt),
+    ENTRY(ds_drivetrain_load_torque, 0, msg_dt),
+    ENTRY(ds_engine_set_fuel, 0, msg_engine),
+    ENTRY(ds_engine_set_stall_speed, 0, msg_engine),
+    ENTRY(ds_engine_set_overspeed, 0, msg_engine),
+    ENTRY(ds_engine_set_sampler, 0, msg_engine),
+    ENTRY(ds_engine_record_csv, 0, msg_engine),
+    ENTRY(ds_engine_interrupt, 0, msg_engine),
+    ENTRY(ds_context_set_log_handler, 0, msg_ctx),
+};
+#define N_MUTATORS (sizeof mutators / sizeof mutators[0])
+
+/* Every structural call on a started engine is refused with DS_ERR_STATE
+ * and a message, and leaves the run bit-identical to a twin engine that
+ * never saw it; once stopped, the same calls succeed. */
+START_TEST(structural_calls_are_refused_while_started)
+{
+    world a, b;
+    world_open(&a);
+    world_open(&b);
+    advance(a.d.eng, 0.02);
+    advance(b.d.eng, 0.02);
+    for (size_t i = 0; i < N_MUTATORS; i++) {
+        if (!mutators[i].refused)
+            continue;
+        int rc = mutators[i].call(&a);
+        const char *msg = mutators[i].message(&a);
+        ck_assert_msg(rc == DS_ERR_STATE, "%s on a started engine returned %d (%s)",
+                      mutators[i].name, rc, msg);
+        ck_assert_msg(strstr(msg, "part of a started engine") != NULL ||
+                          strstr(msg, "once started") != NULL,
+                      "%s: message \"%s\"", mutators[i].name, msg);
+        /* the context holds the message of the last failure too */
+        ck_assert_str_eq(ds_context_last_error(a.d.ctx), msg);
+    }
+    advance(a.d.eng, 0.02);
+    advance(b.d.eng, 0.02);
+    size_t na, nb;
+    unsigned char *sa = snapshot(a.d.eng, &na), *sb = snapshot(b.d.eng, &nb);
+    ck_assert_uint_eq(na, nb);
+    ck_assert_msg(memcmp(sa, sb, na) == 0, "refused calls changed the run");
+    double pa, pb;
+    ds_manifold_value(a.d.intake, DS_MV_MASS, &pa);
+    ds_manifold_value(b.d.intake, DS_MV_MASS, &pb);
+    ck_assert_msg(pa == pb, "intake plenum mass %.17g vs %.17g", pa, pb);
+    free(sa);
+    free(sb);
+
+    /* Stopped: the structural calls are the caller's again (except those
+     * that are invalid for other reasons, e.g. adding a cylinder twice). */
+    ck_assert_int_eq(ds_engine_stop(a.d.eng), DS_OK);
+    ck_assert_int_eq(ds_engine_stop(a.d.eng), DS_OK); /* idempotent */
+    double v;
+    ck_assert_int_eq(ds_engine_value(a.d.eng, DS_EV_SPEED, &v), DS_ERR_STATE);
+    ck_assert_int_eq(call_ds_cylinder_set_flow_coefficients(&a), DS_OK);
+    ck_assert_int_eq(call_ds_governor_set_pi(&a), DS_OK);
+    ck_assert_int_eq(call_ds_drivetrain_set_engine_inertia(&a), DS_OK);
+    ck_assert_int_eq(call_ds_manifold_set_volume(&a), DS_OK);
+    ck_assert_int_eq(call_ds_engine_set_run_options(&a), DS_OK);
+    ck_assert_int_eq(ds_engine_start(a.d.eng, 1200.0), DS_OK);
+    advance(a.d.eng, 0.01);
+    world_close(&a);
+    world_close(&b);
+}
+END_TEST
+
+/* The inputs a host changes over time are accepted during a run and the
+ * run goes on. */
+START_TEST(inputs_are_allowed_while_started)
+{
+    world a;
+    world_open(&a);
+    advance(a.d.eng, 0.01);
+    for (size_t i = 0; i < N_MUTATORS; i++) {
+        if (mutators[i].refused)
+            continue;
+        int rc = mutators[i].call(&a);
+        ck_assert_msg(rc == DS_OK, "%s during a run returned %d (%s)", mutators[i].name, rc,
+                      mutators[i].message(&a));
+    }
+    ds_engine_record_csv(a.d.eng, NULL, 1.0);
+    int rc = ds_engine_advance_time(a.d.eng, 0.01); /* the interrupt row left a request */
+    ck_assert_int_eq(rc, DS_ERR_INTERRUPTED);
+    advance(a.d.eng, 0.01);
+    world_close(&a);
+}
+END_TEST
+
+/* The issue's reproductions: a plenum connected to a running engine, a
+ * cylinder of a running engine run on its own, a turbocharger in two
+ * started engines. */
+START_TEST(reported_cases)
+{
+    world a, b;
+    world_open(&a);
+    world_open(&b);
+    advance(a.d.eng, 0.02);
+    advance(b.d.eng, 0.02);
+    ds_manifold *pl = ddc60_plenum(a.d.ctx, 1e-3, 2.6e5, 320.0, 0.0);
+    ck_assert_int_eq(ds_cylinder_connect(CYL(&a, 2), DS_PORT_INTAKE, pl), DS_ERR_STATE);
+    ck_assert_int_eq(ds_cylinder_run_periodic(CYL(&b, 3), 1500.0, NULL, NULL), DS_ERR_STATE);
+    ck_assert_ptr_nonnull(strstr(ds_cylinder_last_error(CYL(&b, 3)), "run_periodic"));
+    for (int k = 0; k < 3; k++) {
+        advance(a.d.eng, 0.02);
+        advance(b.d.eng, 0.02);
+    }
+    double m;
+    ds_manifold_value(pl, DS_MV_MASS, &m);
+    ck_assert_double_eq(m, 0.0); /* never part of the run */
+    double ra, rb;
+    ds_engine_value(a.d.eng, DS_EV_SPEED, &ra);
+    ds_engine_value(b.d.eng, DS_EV_SPEED, &rb);
+    ck_assert_msg(ra == rb, "speeds %.17g vs %.17g", ra, rb);
+
+    /* A turbocharger added to a second engine cannot run in both. */
+    ddc60 c;
+    ck_assert_int_eq(ddc60_open(&c, DDC60_TURBO, DDC60_LOAD_INERTIA), DS_OK);
+    ck_assert_int_eq(ds_engine_add_turbocharger(c.eng, a.d.tc), DS_OK);
+    ck_assert_int_eq(ds_engine_start(c.eng, 1200.0), DS_ERR_STATE);
+    ck_assert_ptr_nonnull(strstr(ds_engine_last_error(c.eng), "another started engine"));
+    ck_assert_int_eq(ds_engine_stop(a.d.eng), DS_OK);
+    ck_assert_int_eq(ds_engine_start(c.eng, 1200.0), DS_OK);
+    /* and the first engine now finds it taken */
+    ck_assert_int_eq(ds_engine_start(a.d.eng, 1200.0), DS_ERR_STATE);
+    ddc60_close(&c);
+    ck_assert_int_eq(ds_engine_start(a.d.eng, 1200.0), DS_OK);
+
+    /* Freeing handles drops the caller's references only: the run goes on
+     * (under ASan and valgrind: no use after free). */
+    ds_manifold_free(pl);
+    ds_manifold_free(a.d.intake);
+    a.d.intake = NULL;
+    ds_turbocharger_free(a.d.tc);
+    a.d.tc = NULL;
+    ds_drivetrain_free(a.d.dt);
+    a.d.dt = NULL;
+    ds_governor_free(a.gov);
+    a.gov = NULL;
+    advance(a.d.eng, 0.02);
+    world_close(&a);
+    world_close(&b);
+}
+END_TEST
+
+/* ----- snapshots -------------------------------------------------------- */
+
+START_TEST(every_corruption_of_a_snapshot_is_refused)
+{
+    world a;
+    world_open(&a);
+    advance(a.d.eng, 0.05);
+    size_t n;
+    unsigned char *buf = snapshot(a.d.eng, &n);
+    unsigned char *copy = malloc(n + 16);
+    ck_assert_ptr_nonnull(copy);
+    unsigned char *before = snapshot(a.d.eng, &n);
+    size_t refused = 0;
+    for (size_t i = 0; i < n; i++) { /* every byte flipped */
+        memcpy(copy, buf, n);
+        copy[i] ^= 0xff;
+        int rc = ds_engine_restore_state(a.d.eng, copy, n);
+        const char *msg = ds_engine_last_error(a.d.eng);
+        ck_assert_msg(rc == DS_ERR_INVALID, "byte %zu flipped: restore returned %d", i, rc);
+        ck_assert_msg(strstr(msg, "corrupted") != NULL, "byte %zu: \"%s\"", i, msg);
+        refused++;
+    }
+    for (size_t at = 0; at < n; at += n / 7) /* every bit of a few bytes */
+        for (int bit = 0; bit < 8; bit++) {
+            memcpy(copy, buf, n);
+            copy[at] ^= (unsigned char)(1u << bit);
+            ck_assert_int_eq(ds_engine_restore_state(a.d.eng, copy, n), DS_ERR_INVALID);
+            ck_assert_ptr_nonnull(strstr(ds_engine_last_error(a.d.eng), "corrupted"));
+            refused++;
+        }
+    /* truncated and extended buffers, with both sizes in the message */
+    const size_t sizes[] = {0, 8, n / 2, n - 8, n - 1, n + 1, n + 8};
+    for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+        memset(copy, 0, n + 16);
+        memcpy(copy, buf, sizes[k] < n ? sizes[k] : n);
+        ck_assert_int_eq(ds_engine_restore_state(a.d.eng, copy, sizes[k]), DS_ERR_INVALID);
+        char want[64];
+        snprintf(want, sizeof want, "snapshot of %zu bytes", sizes[k]);
+        const char *msg = ds_engine_last_error(a.d.eng);
+        ck_assert_msg(strstr(msg, want) != NULL, "size %zu: \"%s\"", sizes[k], msg);
+        snprintf(want, sizeof want, "are %zu bytes", n);
+        ck_assert_msg(strstr(msg, want) != NULL, "size %zu: \"%s\"", sizes[k], msg);
+        ck_assert_ptr_nonnull(strstr(msg, sizes[k] < n ? "truncated" : "extended"));
+        refused++;
+    }
+    /* nothing was changed by any of them, and the intact one restores */
+    size_t m;
+    unsigned char *after = snapshot(a.d.eng, &m);
+    ck_assert_msg(memcmp(before, after, n) == 0, "a refused restore changed the state");
+    ck_assert_int_eq(ds_engine_restore_state(a.d.eng, buf, n), DS_OK);
+    ck_assert_str_eq(ds_engine_last_error(a.d.eng), "");
+    fprintf(stderr, "snapshot of %zu bytes: %zu corruptions refused\n", n, refused);
+    /* a too small save buffer says so, not an earlier call's message */
+    ck_assert_int_eq(ds_engine_save_state(a.d.eng, copy, n - 1), DS_ERR_INVALID);
+    ck_assert_ptr_nonnull(strstr(ds_engine_last_error(a.d.eng), "too small"));
+    free(buf);
+    free(copy);
+    free(before);
+    free(after);
+    world_close(&a);
+}
+END_TEST
+
+/* ----- interrupt -------------------------------------------------------- */
+
+typedef struct interrupter {
+    ds_engine *eng;
+    double delay_s;
+} interrupter;
+
+static void *interrupt_later(void *p)
+{
+    interrupter *it = p;
+    struct timespec ts = {0, (long)(it->delay_s * 1e9)};
+    nanosleep(&ts, NULL);
+    ds_engine_interrupt(it->eng);
+    return NULL;
+}
+
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* advance_time(1e5) would run for hours; a second thread stops it. */
+START_TEST(a_long_call_is_interrupted_from_another_thread)
+{
+    ddc60 d;
+    ck_assert_int_eq(ddc60_open(&d, DDC60_PRESCRIBED, DDC60_LOAD_INERTIA), DS_OK);
+    ds_engine_set_fuel(d.eng, 100e-6);
+    ds_drivetrain_set_load_torque(d.dt, 800.0);
+    ck_assert_int_eq(ds_engine_start(d.eng, 1500.0), DS_OK);
+    interrupter it = {d.eng, 0.2};
+    pthread_t th;
+    ck_assert_int_eq(pthread_create(&th, NULL, interrupt_later, &it), 0);
+    double t0 = seconds_now();
+    int rc = ds_engine_advance_time(d.eng, 1e5);
+    double wall = seconds_now() - t0;
+    pthread_join(th, NULL);
+    ck_assert_int_eq(rc, DS_ERR_INTERRUPTED);
+    ck_assert_ptr_nonnull(strstr(ds_engine_last_error(d.eng), "interrupted"));
+    ck_assert_msg(wall < 30.0, "the interrupted call took %.1f s", wall);
+    double t, rpm;
+    ck_assert_int_eq(ds_engine_value(d.eng, DS_EV_TIME, &t), DS_OK);
+    ck_assert_int_eq(ds_engine_value(d.eng, DS_EV_SPEED, &rpm), DS_OK);
+    ck_assert_msg(t > 0.0 && t < 1e5 && isfinite(rpm) && rpm > 100.0, "t %g, %g rpm", t, rpm);
+    /* the next call goes on from the last good step */
+    advance(d.eng, 0.01);
+    double t2;
+    ds_engine_value(d.eng, DS_EV_TIME, &t2);
+    ck_assert_double_eq_tol(t2, t + 0.01, 1e-9);
+    /* a request with no call running stops the next call before its first
+     * step, and is consumed by it */
+    ck_assert_int_eq(ds_engine_interrupt(d.eng), DS_OK);
+    ck_assert_int_eq(ds_engine_advance_time(d.eng, 0.01), DS_ERR_INTERRUPTED);
+    double t3;
+    ds_engine_value(d.eng, DS_EV_TIME, &t3);
+    ck_assert_double_eq(t3, t2);
+    advance(d.eng, 0.01);
+    ck_assert_int_eq(ds_engine_interrupt(NULL), DS_ERR_NULL);
+    ddc60_close(&d);
+}
+END_TEST
+
+/* ----- clamps reach the log handler, rate-limited ------------------------ */
+
+typedef struct log_record {
+    int count, governor, values;
+    char last[256];
+} log_record;
+
+static void on_log(int level, const char *message, void *user)
+{
+    log_record *r = user;
+    (void)level;
+    r->count++;
+    if (strstr(message, "governor") != NULL)
+        r->governor++;
+    if (strstr(message, "-0.0005") != NULL || strstr(message, "0.002") != NULL)
+        r->values++;
+    snprintf(r->last, sizeof r->last, "%s", message);
+}
+
+static int bad_fuel(double time, double rpm, double *fuel, void *user)
+{
+    (void)time, (void)rpm;
+    *fuel = *(const double *)user;
+    return 0;
+}
+
+/* A fuel callback returning -0.5 g, then 2 g, per cylinder and cycle: the
+ * governor applies 0 and 1 g and says so through the log handler. */
+START_TEST(clamps_are_logged_and_rate_limited)
+{
+    const double commands[2] = {-0.5e-3, 2e-3};
+    for (int c = 0; c < 2; c++) {
+        ddc60 d;
+        ck_assert_int_eq(ddc60_open(&d, DDC60_PRESCRIBED, DDC60_LOAD_INERTIA), DS_OK);
+        log_record r = {0};
+        ck_assert_int_eq(ds_context_set_log_handler(d.ctx, on_log, DS_LOG_WARNING, &r), DS_OK);
+        ds_governor *gov;
+        ds_governor_new(&gov, d.ctx);
+        ds_governor_set_callback(gov, bad_fuel, (void *)&commands[c]);
+        ds_engine_set_governor(d.eng, gov);
+        ds_drivetrain_set_load_torque(d.dt, 1000.0);
+        ck_assert_int_eq(ds_engine_start(d.eng, 1500.0), DS_OK);
+        int rc = DS_OK;
+        for (int k = 0; k < (c == 0 ? 100 : 20) && rc == DS_OK; k++)
+            rc = ds_engine_advance_time(d.eng, 1e-3);
+        ck_assert_msg(r.governor >= 2, "governor clamp messages: %d (last \"%s\")", r.governor,
+                      r.last);
+        ck_assert_msg(r.values >= 1, "no message with the clamped value (last \"%s\")", r.last);
+        ck_assert_ptr_nonnull(strstr(r.last, "times since the start"));
+        if (c == 0) { /* rate limit: one message per doubling of the count */
+            int before = r.count;
+            for (int k = 0; k < 400 && rc == DS_OK; k++)
+                rc = ds_engine_advance_time(d.eng, 1e-3);
+            ck_assert_int_eq(rc, DS_OK);
+            ck_assert_msg(r.count - before <= 4, "%d more messages in 0.4 s", r.count - before);
+        }
+        ds_governor_free(gov);
+        ddc60_close(&d);
+    }
+}
+END_TEST
+
+/* ----- messages state the value and the bound ---------------------------- */
+
+START_TEST(messages_state_value_and_bound)
+{
+    ddc60 d;
+    ck_assert_int_eq(ddc60_open(&d, DDC60_PRESCRIBED, DDC60_LOAD_INERTIA), DS_OK);
+    ds_engine_set_fuel(d.eng, 50e-6);
+    ck_assert_int_eq(ds_engine_start(d.eng, 800.0), DS_OK);
+    ck_assert_int_eq(ds_engine_advance_time(d.eng, 1.0000001e5), DS_ERR_INVALID);
+    ck_assert_ptr_nonnull(strstr(ds_engine_last_error(d.eng), "100000.01 s"));
+    /* a stall: the two speeds in the message differ as numbers do */
+    ds_drivetrain_set_load_torque(d.dt, 6000.0);
+    ds_engine_set_stall_speed(d.eng, 500.0);
+    int rc = DS_OK;
+    for (int k = 0; k < 100 && rc == DS_OK; k++)
+        rc = ds_engine_advance_time(d.eng, 0.01);
+    ck_assert_int_eq(rc, DS_ERR_STALL);
+    const char *msg = ds_engine_last_error(d.eng);
+    double speed, limit;
+    ck_assert_msg(sscanf(msg, "engine stalled: %lf rpm is below the stall speed %lf", &speed,
+                         &limit) == 2,
+                  "\"%s\"", msg);
+    ck_assert_msg(speed < limit && limit == 500.0, "\"%s\"", msg);
+    /* a query on a const handle says what was wrong, and a later failure
+     * never shows an earlier message */
+    double v;
+    ck_assert_int_eq(ds_engine_cycle_value(d.eng, 99, &v), DS_ERR_UNKNOWN_NAME);
+    ck_assert_ptr_nonnull(strstr(ds_engine_last_error(d.eng), "99"));
+    ck_assert_int_eq(ds_manifold_value(d.intake, -3, &v), DS_ERR_UNKNOWN_NAME);
+    ck_assert_ptr_nonnull(strstr(ds_manifold_last_error(d.intake), "-3"));
+    ck_assert_ptr_nonnull(strstr(ds_context_last_error(d.ctx), "-3"));
+    /* a directory given as a compressor map */
+    ds_turbocharger_options to;
+    ds_turbocharger_options_init(&to, sizeof to);
+    ds_turbocharger *tc;
+    ck_assert_int_eq(ds_turbocharger_new(&tc, d.ctx, &to), DS_OK);
+    ck_assert_int_eq(ds_turbocharger_load_compressor_map(tc, "."), DS_ERR_INVALID);
+    ck_assert_ptr_nonnull(strstr(ds_turbocharger_last_error(tc), "directory"));
+    ds_turbocharger_free(tc);
+    ddc60_close(&d);
+}
+END_TEST
+
+int main(void)
+{
+    const testing_case cases[] = {
+        {"refused", structural_calls_are_refused_while_started},
+        {"allowed", inputs_are_allowed_while_started},
+        {"reported", reported_cases},
+        {"snapshot_corruption", every_corruption_of_a_snapshot_is_refused},
+        {"interrupt", a_long_call_is_interrupted_from_another_thread},
+        {"clamp_log", clamps_are_logged_and_rate_limited},
+        {"messages", messages_state_value_and_bound},
+    };
+    return testing_run(
+        testing_suite("run_state", cases, sizeof cases / sizeof cases[0], 300, NULL, NULL));
+}

@@ -81,6 +81,32 @@ class TestThreads(unittest.TestCase):
         self.assertEqual(errors, [])
         self.assertEqual(results, ["raised", expected])
 
+    def test_interrupt_from_another_thread(self):
+        rig = build_engine(fuel=30e-6)
+        rig.eng.start(900.0)
+        timer = threading.Timer(0.2, rig.eng.interrupt)
+        timer.start()
+        t0 = time.monotonic()
+        with self.assertRaises(ds.InterruptError) as cm:
+            rig.eng.advance_time(1e5)  # hours of work without the interrupt
+        timer.join()
+        self.assertEqual(cm.exception.status, ds.Status.ERR_INTERRUPTED)
+        self.assertLess(time.monotonic() - t0, 30.0)
+        t = rig.eng.value(ds.EngineValue.TIME)
+        self.assertTrue(0.0 < t < 1e5)
+        rig.eng.advance_time(1e-3)  # goes on from the last good step
+        self.assertAlmostEqual(rig.eng.value(ds.EngineValue.TIME), t + 1e-3, delta=1e-9)
+
+    def test_stop_releases_the_components(self):
+        rig = build_engine(fuel=30e-6)
+        rig.eng.start(900.0)
+        cyl = rig.eng.cylinder(1)
+        with self.assertRaises(ds.StateError):
+            cyl.set_port_enabled(ds.Port.INTAKE, False)
+        rig.eng.stop()
+        cyl.set_port_enabled(ds.Port.INTAKE, True)
+        rig.eng.start(900.0)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -231,7 +231,8 @@ DS_API int ds_cylinder_set_observer(ds_cylinder *cyl, ds_cylinder_observer_fn fn
  *         ::DS_ERR_UNKNOWN_NAME (stepper), ::DS_ERR_STATE (a port not
  *         connected, or part of a started engine), ::DS_ERR_NOMEM,
  *         ::DS_ERR_SOLVER, ::DS_ERR_NONFINITE, ::DS_ERR_PHYSICS,
- *         ::DS_ERR_CALLBACK (stopped by the observer) or
+ *         ::DS_ERR_CALLBACK (stopped by the observer, or by the fuel callback
+ *         of the governor of the engine the cylinder belongs to) or
  *         ::DS_ERR_NOT_CONVERGED.
  */
 DS_API int ds_cylinder_run_periodic(ds_cylinder *cyl, double speed_rpm,

@@ -221,8 +221,9 @@ DS_API int ds_engine_interrupt(ds_engine *eng);
  *         (not started), or the error that ended the run with the last good
  *         state kept: ::DS_ERR_SOLVER, ::DS_ERR_NONFINITE, ::DS_ERR_PHYSICS
  *         (the message names the component and the quantity),
- *         ::DS_ERR_CALLBACK (a sampler, observer, load, fuel or governor
- *         callback asked to stop), ::DS_ERR_STALL, ::DS_ERR_OVERSPEED,
+ *         ::DS_ERR_CALLBACK (a sampler, observer, load or fuel callback
+ *         asked to stop, or a load or fuel callback gave a non-finite
+ *         value), ::DS_ERR_STALL, ::DS_ERR_OVERSPEED,
  *         ::DS_ERR_SURGE, ::DS_ERR_INTERRUPTED. */
 DS_API int ds_engine_advance_time(ds_engine *eng, double dt);
 

@@ -83,9 +83,9 @@ DS_API int ds_turbocharger_set_compressor_map(ds_turbocharger *tc, const char *t
  * The same as ds_turbocharger_set_compressor_map(), reading the CSV from a file.
  * @param tc    the turbocharger.
  * @param path  the file (at most 4 MiB).
- * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID (cannot be opened, too
- *         large, or a parse error), ::DS_ERR_NOMEM or ::DS_ERR_STATE (part of a started
- * engine).
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID (cannot be opened or
+ *         read, e.g. a directory, too large, or a parse error), ::DS_ERR_NOMEM
+ *         or ::DS_ERR_STATE (part of a started engine).
  */
 DS_API int ds_turbocharger_load_compressor_map(ds_turbocharger *tc, const char *path);
 

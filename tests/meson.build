@@ -99,3 +99,13 @@ if 'address' in get_option('b_sanitize').split(',')
   add_test_setup('asanpython',
                  env: {'LD_PRELOAD': ' '.join(san_preload), 'ASAN_OPTIONS': 'detect_leaks=0'})
 endif
+
+# Every public function's documented return list against what it returns
+# (issue 11): the probe provokes each listed status, the script compares its
+# output with the headers' @return lists (read when the test runs).
+status_probe = executable('status_probe', 'status_probe.c',
+                          dependencies: [dieselsim_dep, m_dep])
+test('return_lists', find_program('python3'),
+     args: [files('check-return-lists.py'), status_probe.full_path(),
+            src_root / 'include' / 'dieselsim'],
+     depends: status_probe, suite: 'abi', timeout: 120)

@@ -39,9 +39,6 @@ WAIVERS = {
     ("ds_cylinder_run_periodic", "DS_ERR_NONFINITE"): "a runaway lone cylinder is caught "
     "by its range checks (DS_ERR_PHYSICS) before any value overflows; a random search of "
     "valid inputs found none that gives a non-finite one",
-    ("ds_engine_start", "DS_ERR_NONFINITE"): "the initial state is finite and the first "
-    "evaluation does not check derivatives, so a non-finite one (denormal turbocharger "
-    "inertia) is reported by the first advance call (library issue reported)",
 }
 
 DECL = re.compile(r"\bDS_API\b([^;{]*?)\b(ds_\w+)\s*\(([^)]*)\)\s*;", re.S)

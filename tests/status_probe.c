@@ -1079,6 +1079,13 @@ static void run_callbacks(int angle)
     }
 }
 
+static int absurd_load(double omega, double time, double *torque, void *user)
+{
+    (void)omega, (void)time, (void)user;
+    *torque = -1e300;
+    return 0;
+}
+
 static void run_errors(int angle)
 {
     ddc60 d;
@@ -1120,12 +1127,15 @@ static void run_errors(int angle)
             printf("# tiny engine: %s\n", t.ctx ? ds_context_last_error(t.ctx) : "no context");
         tiny_close(&t);
     }
-    /* a turbocharger shaft of denormal inertia: its acceleration overflows */
-    if (open_engine(&d, DDC60_TURBO, DDC60_LOAD_INERTIA) == DS_OK) {
+    /* a turbocharger shaft of denormal inertia: its acceleration overflows
+     * in the first evaluation (ds_engine_start) */
+    for (int v = 0; v < 1; v++) {
+        if (open_engine(&d, DDC60_TURBO, DDC60_LOAD_INERTIA) != DS_OK)
+            continue;
         ds_turbocharger_options to;
         ds_turbocharger *tc = NULL;
         ds_turbocharger_options_init(&to, sizeof to);
-        to.inertia = 5e-324;
+        to.inertia = v == 0 ? 5e-324 : 1e-290;
         ds_cylinder_options o;
         ds_cylinder *c = NULL;
         ds_cylinder_options_init(&o, sizeof o);
@@ -1146,8 +1156,15 @@ static void run_errors(int angle)
         ds_turbocharger_connect(tc, DS_TC_TURBINE_OUT, d.ambient);
         ds_engine_add_turbocharger(e, tc);
         ds_turbocharger_free(tc);
-        P(DS_OK, ds_engine_start, e, ENG, ds_engine_start(e, 1200.0));
-        advance(angle, DS_ERR_NONFINITE, e, 1e-3, 10.0);
+        P(DS_ERR_NONFINITE, ds_engine_start, e, ENG, ds_engine_start(e, 1200.0));
+        ddc60_close(&d);
+    }
+    /* a finite but absurd driving load (-1e300 N m): the speed of a trial
+     * stage overflows in the friction and inertia terms */
+    if (open_engine(&d, DDC60_PRESCRIBED, DDC60_LOAD_INERTIA) == DS_OK) {
+        ds_drivetrain_set_load_callback(d.dt, absurd_load, NULL);
+        P(DS_OK, ds_engine_start, d.eng, ENG, ds_engine_start(d.eng, 1200.0));
+        advance(angle, DS_ERR_NONFINITE, d.eng, 1e-3, 10.0);
         ddc60_close(&d);
     }
 }

@@ -417,6 +417,33 @@ START_TEST(reported_cases)
 }
 END_TEST
 
+static int stop_load(double omega, double time, double *torque, void *user)
+{
+    (void)omega, (void)time, (void)user;
+    *torque = 0.0;
+    return 1;
+}
+
+/* A start whose first evaluation fails leaves no run behind: nothing
+ * locked, no values, and a later start works. */
+START_TEST(a_failed_start_leaves_no_run)
+{
+    ddc60 d;
+    ck_assert_int_eq(ddc60_open(&d, DDC60_PRESCRIBED, DDC60_LOAD_INERTIA), DS_OK);
+    ds_drivetrain_set_load_callback(d.dt, stop_load, NULL);
+    ck_assert_int_eq(ds_engine_start(d.eng, 1200.0), DS_ERR_CALLBACK);
+    double v;
+    ck_assert_int_eq(ds_engine_value(d.eng, DS_EV_SPEED, &v), DS_ERR_STATE);
+    ck_assert_int_eq(ds_engine_advance_time(d.eng, 1e-3), DS_ERR_STATE);
+    ck_assert_int_eq(
+        ds_cylinder_set_port_enabled(ds_engine_cylinder(d.eng, 1), DS_PORT_INTAKE, 1), DS_OK);
+    ds_drivetrain_set_load_torque(d.dt, 0.0);
+    ck_assert_int_eq(ds_engine_start(d.eng, 1200.0), DS_OK);
+    advance(d.eng, 1e-3);
+    ddc60_close(&d);
+}
+END_TEST
+
 /* ----- snapshots -------------------------------------------------------- */
 
 START_TEST(every_corruption_of_a_snapshot_is_refused)
@@ -654,6 +681,7 @@ int main(void)
         {"refused", structural_calls_are_refused_while_started},
         {"allowed", inputs_are_allowed_while_started},
         {"reported", reported_cases},
+        {"failed_start", a_failed_start_leaves_no_run},
         {"snapshot_corruption", every_corruption_of_a_snapshot_is_refused},
         {"interrupt", a_long_call_is_interrupted_from_another_thread},
         {"clamp_log", clamps_are_logged_and_rate_limited},

@@ -628,10 +628,19 @@ static double op_state_event(const void *self, const ds_signals *s, const double
 
 int ds_cylinder_refresh(ds_cylinder *c, const ds_signals *s, const double *y)
 {
-    if (evaluate(c, s, y, NULL, &c->now) != 0)
+    ds_range_report r = {NULL, NULL, 0, 0, 0};
+    ds_signals sr = *s;
+    sr.range = &r;
+    int rc = evaluate(c, &sr, y, NULL, &c->now);
+    if (rc == 0)
+        return DS_OK;
+    if (r.quantity == NULL)
         return ds_fail(&c->err, DS_ERR_NONFINITE, "cylinder state not finite at %.3f deg",
                        wrap(s->theta + c->phase) / DEG);
-    return DS_OK;
+    return ds_fail(&c->err, rc == DS_RHS_FATAL ? DS_ERR_NONFINITE : DS_ERR_PHYSICS,
+                   "cylinder %d: %s %g %s is outside %g..%g %s at %.3f deg", c->number,
+                   r.quantity, r.value, r.unit, r.lo, r.hi, r.unit,
+                   wrap(s->theta + c->phase) / DEG);
 }
 
 const ds_cylinder_torque *ds_cylinder_torque_terms(const ds_cylinder *c)

@@ -405,6 +405,18 @@ int ds_engine_set_overspeed(ds_engine *e, double rpm)
 static int compute_outputs(ds_engine *e, double theta, const double *y)
 {
     int rc = ds_system_rhs(&e->sys, theta, y, e->dy_scratch);
+    for (int i = 0; rc == 0 && i < e->sys.n; i++)
+        if (!isfinite(e->dy_scratch[i])) {
+            /* as the integrator reports it: which component's state */
+            e->sys.fail_entry = -1;
+            for (int k = 0; k < e->sys.count; k++)
+                if (i >= e->sys.entries[k].offset &&
+                    i < e->sys.entries[k].offset + e->sys.entries[k].size)
+                    e->sys.fail_entry = k;
+            e->sys.range =
+                (ds_range_report){"the derivative of a state", "", e->dy_scratch[i], 0, 0};
+            rc = DS_RHS_FATAL;
+        }
     /* A caller's callback that asked to stop said so in its component. */
     for (int i = 0; rc != 0 && i < e->sys.count; i++) {
         const ds_system_entry *en = &e->sys.entries[i];
@@ -683,9 +695,13 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
     e->dt_revision = ds_drivetrain_revision(e->dt);
     e->started = 1;
     rc = compute_outputs(e, 0.0, ds_integrator_state(e->in));
-    if (rc == DS_OK && e->csv != NULL)
+    if (rc != DS_OK) { /* a failed start leaves no run and no locks behind */
+        stop_run(e);
+        return rc;
+    }
+    if (e->csv != NULL)
         csv_row(e);
-    return rc == DS_OK ? ds_ok(&e->err) : rc;
+    return ds_ok(&e->err);
 }
 
 static int advance(ds_engine *e, double theta_end, double t_end)

@@ -33,6 +33,7 @@ libdieselsim_sources = files(
   'core/extremum.c',
   'core/options.c',
   'core/run_lock.c',
+  'engine/csv_writer.c',
   'engine/engine.c',
   'physics/combustion.c',
   'physics/equilibrium.c',

@@ -23,6 +23,26 @@ typedef struct ds_range_report {
     double value, lo, hi;
 } ds_range_report;
 
+/* An accepted integration step as a continuous function: the component's
+ * slice at both ends with its derivatives, for a cubic Hermite
+ * interpolant (ds_step_state) on which a component finds peaks. */
+typedef struct ds_step {
+    double theta_a, theta_b; /* reference crank angle at both ends [rad] */
+    const double *y_a, *dy_a, *y_b, *dy_b;
+} ds_step;
+
+/* The interpolated slice (n states) at theta in [theta_a, theta_b]. */
+static inline void ds_step_state(const ds_step *st, int n, double theta, double *out)
+{
+    const double h = st->theta_b - st->theta_a;
+    const double u = h > 0 ? (theta - st->theta_a) / h : 1.0;
+    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
+    const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+    for (int i = 0; i < n; i++)
+        out[i] =
+            h00 * st->y_a[i] + h10 * h * st->dy_a[i] + h01 * st->y_b[i] + h11 * h * st->dy_b[i];
+}
+
 /* Signals shared by all components during one derivative evaluation. */
 typedef struct ds_signals {
     double theta; /* reference crank angle [rad] (cylinder 1: 0 = intake TDC) */
@@ -32,6 +52,9 @@ typedef struct ds_signals {
     /* Where a failing derivatives() call says what left its range (NULL
      * outside the solver's evaluations). */
     ds_range_report *range;
+    /* In accept_step(): the step just accepted (the component's slice);
+     * NULL elsewhere. */
+    const ds_step *step;
 } ds_signals;
 
 /* Return codes of derivatives(): 0 ok; DS_RHS_RETRY asks the solver for a

@@ -56,6 +56,15 @@ typedef struct cyl_cycle {
     ds_extremum pk_p, pk_t; /* pressure and temperature peaks */
 } cyl_cycle;
 
+/* The last two accepted steps as interpolants of the states the gas state
+ * needs (m, m_fb, T): a peak between step ends is found on them. */
+#define PEAK_STATES 3
+typedef struct cyl_window {
+    int n; /* steps held (0..2) */
+    double theta_a[2], theta_b[2];
+    double y_a[2][PEAK_STATES], dy_a[2][PEAK_STATES], y_b[2][PEAK_STATES], dy_b[2][PEAK_STATES];
+} cyl_window;
+
 /* Instantaneous values of one evaluation. */
 typedef struct cyl_out {
     double p, T, V, F, xb, mdot_in, mdot_ex, qdot, torque_gas, torque_inertia, u, m, fuel_total;
@@ -98,6 +107,7 @@ struct ds_cylinder {
     ds_cylinder_torque tq; /* scratch: torque terms of the last evaluation */
     int number;            /* in its engine (1..), 0 in a periodic run: for messages */
     ds_clamp clamp[3];     /* property-range clamps: T low, T high, F (core/clamp.h) */
+    cyl_window window;     /* for peaks on the interpolant */
 };
 
 /* ----- helpers ---------------------------------------------------------- */
@@ -404,6 +414,7 @@ static int op_initial_state(void *self, const ds_signals *s, double *y)
     ds_cylinder *c = self;
     for (int i = 0; i < 3; i++)
         ds_clamp_reset(&c->clamp[i]);
+    c->window.n = 0;
     if (c->port[0] == NULL || c->port[1] == NULL)
         return ds_fail(&c->err, DS_ERR_STATE, "cylinder: %s port is not connected",
                        c->port[0] == NULL ? "intake" : "exhaust");
@@ -648,6 +659,74 @@ double ds_cylinder_friction_torque(const ds_cylinder *c, double omega)
     return ds_friction_torque(fmep, c->crank.v_disp);
 }
 
+static void window_push(cyl_window *w, const ds_step *st)
+{
+    if (w->n == 2 || (w->n == 1 && w->theta_b[0] != st->theta_a)) {
+        /* keep the newer one; a gap (restart) empties the window */
+        int keep = w->n == 2 && w->theta_b[1] == st->theta_a;
+        if (keep) {
+            w->theta_a[0] = w->theta_a[1];
+            w->theta_b[0] = w->theta_b[1];
+            memcpy(w->y_a[0], w->y_a[1], sizeof w->y_a[0]);
+            memcpy(w->dy_a[0], w->dy_a[1], sizeof w->dy_a[0]);
+            memcpy(w->y_b[0], w->y_b[1], sizeof w->y_b[0]);
+            memcpy(w->dy_b[0], w->dy_b[1], sizeof w->dy_b[0]);
+        }
+        w->n = keep ? 1 : 0;
+    }
+    const int k = w->n++;
+    w->theta_a[k] = st->theta_a;
+    w->theta_b[k] = st->theta_b;
+    memcpy(w->y_a[k], st->y_a, sizeof w->y_a[k]);
+    memcpy(w->dy_a[k], st->dy_a, sizeof w->dy_a[k]);
+    memcpy(w->y_b[k], st->y_b, sizeof w->y_b[k]);
+    memcpy(w->dy_b[k], st->dy_b, sizeof w->dy_b[k]);
+}
+
+/* Pressure (which 0) or temperature (1) on the window's interpolant at
+ * reference angle theta. */
+static double window_value(const ds_cylinder *c, const cyl_window *w, double theta, int which)
+{
+    const int k = theta <= w->theta_b[0] ? 0 : 1;
+    const ds_step st = {w->theta_a[k], w->theta_b[k], w->y_a[k],
+                        w->dy_a[k],    w->y_b[k],     w->dy_b[k]};
+    double y[PEAK_STATES];
+    ds_step_state(&st, PEAK_STATES, theta, y);
+    if (which == 1)
+        return y[DS_CY_TEMPERATURE];
+    double p, u;
+    ds_cylinder_gas_state(c, wrap(theta + c->phase), y, &p, &u);
+    return p;
+}
+
+/* Golden-section search for the maximum over the two steps of the window
+ * (the step ends showed a local maximum at their junction). */
+static void window_max(const ds_cylinder *c, const cyl_window *w, int which, double *at,
+                       double *value)
+{
+    const double r = 0.6180339887498949;
+    double a = w->theta_a[0], b = w->theta_b[1];
+    double x1 = b - r * (b - a), x2 = a + r * (b - a);
+    double f1 = window_value(c, w, x1, which), f2 = window_value(c, w, x2, which);
+    while (b - a > 1e-10) {
+        if (f1 < f2) {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + r * (b - a);
+            f2 = window_value(c, w, x2, which);
+        } else {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - r * (b - a);
+            f1 = window_value(c, w, x1, which);
+        }
+    }
+    *at = f1 > f2 ? x1 : x2;
+    *value = fmax(f1, f2);
+}
+
 static int op_accept_step(void *self, const ds_signals *s, const double *y)
 {
     ds_cylinder *c = self;
@@ -662,8 +741,21 @@ static int op_accept_step(void *self, const ds_signals *s, const double *y)
         ds_cylinder_gas_state(c, local, y, &c->now.p, &u);
         c->now.T = y[DS_CY_TEMPERATURE];
     }
-    ds_extremum_push(&q->pk_p, local, c->now.p);
-    ds_extremum_push(&q->pk_t, local, c->now.T);
+    if (s->step == NULL) { /* no interpolant: a parabola through the step ends */
+        ds_extremum_push(&q->pk_p, local, c->now.p);
+        ds_extremum_push(&q->pk_t, local, c->now.T);
+    } else { /* peaks on the integrator's interpolant of the last two steps */
+        window_push(&c->window, s->step);
+        ds_extremum_push_plain(&q->pk_p, local, c->now.p);
+        ds_extremum_push_plain(&q->pk_t, local, c->now.T);
+        ds_extremum *pk[2] = {&q->pk_p, &q->pk_t};
+        for (int which = 0; which < 2; which++)
+            if (c->window.n == 2 && ds_extremum_middle_is_max(pk[which])) {
+                double at, v;
+                window_max(c, &c->window, which, &at, &v);
+                ds_extremum_offer_max(pk[which], wrap(at + c->phase), v);
+            }
+    }
     if (c->clamp[0].count + c->clamp[1].count + c->clamp[2].count > 0) {
         char who[24];
         ds_format(who, sizeof who, c->number > 0 ? "cylinder %d" : "cylinder", c->number);
@@ -714,6 +806,10 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
     case 5:
         *ptr = &c->tq;
         *size = sizeof c->tq;
+        return 1;
+    case 6:
+        *ptr = &c->window;
+        *size = sizeof c->window;
         return 1;
     default:
         return 0;

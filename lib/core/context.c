@@ -34,7 +34,8 @@ const char *ds_version_string(void)
     X(DS_ERR_STALL, "the engine stalled")                                                      \
     X(DS_ERR_OVERSPEED, "the engine overspeeded")                                              \
     X(DS_ERR_SURGE, "a turbocharger compressor surged")                                        \
-    X(DS_ERR_INTERRUPTED, "interrupted by ds_engine_interrupt()")
+    X(DS_ERR_INTERRUPTED, "interrupted by ds_engine_interrupt()")                              \
+    X(DS_ERR_IO, "a file could not be written")
 
 const char *ds_status_str(int status)
 {

@@ -30,6 +30,39 @@ static int vertex(const ds_extremum *e, double sign, double *xv, double *yv)
     return 1;
 }
 
+void ds_extremum_push_plain(ds_extremum *e, double x, double y)
+{
+    for (int i = 0; i < 2; i++) {
+        e->x[i] = e->x[i + 1];
+        e->y[i] = e->y[i + 1];
+    }
+    e->x[2] = x;
+    e->y[2] = y;
+    if (e->n < 3)
+        e->n++;
+    if (y > e->max) {
+        e->max = y;
+        e->at_max = x;
+    }
+    if (y < e->min) {
+        e->min = y;
+        e->at_min = x;
+    }
+}
+
+int ds_extremum_middle_is_max(const ds_extremum *e)
+{
+    return e->n == 3 && e->y[1] >= e->y[0] && e->y[1] > e->y[2];
+}
+
+void ds_extremum_offer_max(ds_extremum *e, double x, double y)
+{
+    if (y > e->max) {
+        e->max = y;
+        e->at_max = x;
+    }
+}
+
 void ds_extremum_push(ds_extremum *e, double x, double y)
 {
     for (int i = 0; i < 2; i++) {

@@ -13,6 +13,7 @@
 #include "components/wastegate.h"
 #include "core/context.h"
 #include "core/run_lock.h"
+#include "csv_writer.h"
 #include "solver/integrator.h"
 
 #include <math.h>
@@ -73,8 +74,8 @@ struct ds_engine {
     ds_engine_sample_fn sample_fn;
     void *sample_user;
     double sample_interval; /* [rad], 0 = off */
-    FILE *csv;
-    double csv_interval; /* [rad] */
+    ds_csv *csv;            /* the CSV recorder, or NULL */
+    double csv_interval;    /* [rad] */
 };
 
 int ds_engine_new(ds_engine **out, ds_context *ctx)
@@ -157,6 +158,8 @@ static int lock_components(ds_engine *e)
     return rc;
 }
 
+static int close_csv(ds_engine *e);
+
 static void stop_run(ds_engine *e)
 {
     unlock_components(e);
@@ -173,8 +176,7 @@ void ds_engine_free(ds_engine *e)
     if (e == NULL || --e->refs > 0)
         return;
     stop_run(e);
-    if (e->csv != NULL)
-        fclose(e->csv);
+    close_csv(e);
     for (int i = 0; i < e->n; i++) {
         ds_cylinder_set_governor(e->cyl[i], NULL);
         ds_cylinder_release(e->cyl[i], e);
@@ -461,37 +463,88 @@ static double hook_next(void *user, double theta)
 
 static void csv_header(ds_engine *e)
 {
-    fprintf(e->csv, "time_s,crank_deg,speed_rpm,torque_Nm,load_torque_Nm,fuel_mg");
-    for (int i = 0; i < e->n; i++)
-        fprintf(e->csv, ",p%d_bar", i + 1);
-    fprintf(e->csv, "\n");
+    ds_csv_text(e->csv, "time_s,crank_deg,speed_rpm,torque_Nm,load_torque_Nm,fuel_mg");
+    char col[24];
+    for (int i = 0; i < e->n; i++) {
+        ds_format(col, sizeof col, ",p%d_bar", i + 1);
+        ds_csv_text(e->csv, col);
+    }
+    ds_csv_end_row(e->csv);
 }
 
+/* One CSV row: time [s], angle [deg], speed [rpm], brake and load torque
+ * [N m], fuel [mg], cylinder pressures [bar]. */
+static void csv_write(ds_csv *w, const double *v, int n)
+{
+    ds_csv_number(w, v[0], 9, 1);
+    for (int i = 1; i < n; i++)
+        ds_csv_number(w, v[i], 6, 0);
+    ds_csv_end_row(w);
+}
+
+/* The row of the current state, from the outputs of compute_outputs(). */
 static void csv_row(ds_engine *e)
 {
     const engine_out *o = &e->out;
-    fprintf(e->csv, "%.9g,%.6f,%.6f,%.6f,%.6f,%.6f", o->time, o->theta / DEG,
-            o->omega * 30.0 / M_PI, o->t_ind - o->t_fric, o->t_load, o->fuel * 1e6);
+    double v[6 + MAX_CYLINDERS] = {
+        o->time,   o->theta / DEG, o->omega * 30.0 / M_PI, o->t_ind - o->t_fric,
+        o->t_load, o->fuel * 1e6};
     for (int i = 0; i < e->n; i++) {
         double p = 0;
         ds_cylinder_value(e->cyl[i], DS_CV_PRESSURE, &p);
-        fprintf(e->csv, ",%.6f", p / 1e5);
+        v[6 + i] = p / 1e5;
     }
-    fprintf(e->csv, "\n");
+    csv_write(e->csv, v, 6 + e->n);
 }
 
-static int hook_sample(void *user, double theta, const double *y)
+/* A sampled row from the integrator's interpolant alone: the torques are
+ * the derivatives of the crankshaft's work quadratures, the pressures the
+ * gas state of each cylinder's interpolated state; nothing is evaluated. */
+static int csv_sample(ds_engine *e, double theta, const double *y, const double *dy)
+{
+    const int w = e->sys.omega_index; /* DS_CS_OMEGA of the crankshaft */
+    double fuel = e->fuel;
+    if (e->gov != NULL && ds_governor_command(e->gov, y[0], y[w], &fuel) != DS_OK)
+        return ds_error_copy(&e->err, ds_governor_error(e->gov));
+    double v[6 + MAX_CYLINDERS] = {y[0],
+                                   theta / DEG,
+                                   y[w] * 30.0 / M_PI,
+                                   dy[w - DS_CS_OMEGA + DS_CS_WORK_IND] -
+                                       dy[w - DS_CS_OMEGA + DS_CS_WORK_FRIC],
+                                   dy[w - DS_CS_OMEGA + DS_CS_WORK_LOAD],
+                                   fuel * 1e6};
+    for (int i = 0; i < e->n; i++) {
+        const ds_system_entry *en = &e->sys.entries[i];
+        double local = fmod(theta - e->delay[i], 4.0 * M_PI), p, u;
+        if (local < 0)
+            local += 4.0 * M_PI;
+        ds_cylinder_gas_state(e->cyl[i], local, y + en->offset, &p, &u);
+        v[6 + i] = p / 1e5;
+    }
+    csv_write(e->csv, v, 6 + e->n);
+    return DS_OK;
+}
+
+static int hook_sample(void *user, double theta, const double *y, const double *dy)
 {
     ds_engine *e = user;
-    int rc = compute_outputs(e, theta, y);
-    if (rc != DS_OK)
-        return rc;
-    if (e->csv != NULL && on_grid(theta, e->csv_interval))
-        csv_row(e);
-    if (e->sample_fn != NULL && on_grid(theta, e->sample_interval) &&
-        e->sample_fn(e, e->sample_user) != 0)
-        return ds_fail(&e->err, DS_ERR_CALLBACK,
-                       "the sampler asked to stop at crank angle %.3f deg", theta / DEG);
+    if (e->csv != NULL && on_grid(theta, e->csv_interval)) {
+        int rc = csv_sample(e, theta, y, dy);
+        if (rc != DS_OK)
+            return rc;
+        if (e->csv->error != 0)
+            return ds_fail(&e->err, DS_ERR_IO, "writing the CSV file failed: %s",
+                           strerror(e->csv->error));
+    }
+    if (e->sample_fn != NULL && on_grid(theta, e->sample_interval)) {
+        /* the caller reads any value: the whole system at the sampled state */
+        int rc = compute_outputs(e, theta, y);
+        if (rc != DS_OK)
+            return rc;
+        if (e->sample_fn(e, e->sample_user) != 0)
+            return ds_fail(&e->err, DS_ERR_CALLBACK,
+                           "the sampler asked to stop at crank angle %.3f deg", theta / DEG);
+    }
     return DS_OK;
 }
 
@@ -509,27 +562,45 @@ int ds_engine_set_sampler(ds_engine *e, ds_engine_sample_fn fn, double interval_
     return ds_ok(&e->err);
 }
 
+/* Closes the recorder; 0 or the errno of its first failed write. */
+static int close_csv(ds_engine *e)
+{
+    if (e->csv == NULL)
+        return 0;
+    int err = ds_csv_close(e->csv);
+    free(e->csv);
+    e->csv = NULL;
+    return err;
+}
+
 int ds_engine_record_csv(ds_engine *e, const char *path, double interval_deg)
 {
     if (e == NULL)
         return DS_ERR_NULL;
     if (path == NULL) {
-        if (e->csv != NULL)
-            fclose(e->csv);
-        e->csv = NULL;
-        return ds_ok(&e->err);
+        int err = close_csv(e);
+        return err != 0 ? ds_fail(&e->err, DS_ERR_IO, "writing the CSV file failed: %s",
+                                  strerror(err))
+                        : ds_ok(&e->err);
     }
     if (!ds_in_range(interval_deg, 0.01, 90.0))
         return ds_fail(&e->err, DS_ERR_INVALID, "interval_deg = %g is outside 0.01..90",
                        interval_deg);
-    FILE *f = fopen(path, "w");
-    if (f == NULL)
-        return ds_fail(&e->err, DS_ERR_INVALID, "path \"%s\" cannot be opened for writing",
-                       path);
-    if (e->csv != NULL)
-        fclose(e->csv);
-    e->csv = f;
+    ds_csv *w = malloc(sizeof *w);
+    if (w == NULL)
+        return ds_fail(&e->err, DS_ERR_NOMEM, "out of memory for a CSV recorder");
+    int err = ds_csv_open(w, path);
+    if (err != 0) {
+        free(w);
+        return ds_fail(&e->err, DS_ERR_INVALID, "path \"%s\" cannot be opened for writing: %s",
+                       path, strerror(err));
+    }
+    int old = close_csv(e);
+    e->csv = w;
     e->csv_interval = interval_deg * DEG;
+    if (old != 0)
+        return ds_fail(&e->err, DS_ERR_IO, "writing the previous CSV file failed: %s",
+                       strerror(old));
     csv_header(e);
     if (e->started)
         csv_row(e);

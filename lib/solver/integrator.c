@@ -33,11 +33,18 @@ struct ds_integrator {
     const gsl_odeiv2_step_type *type;
     gsl_odeiv2_driver *driver; /* owns step, control and evolve */
     gsl_odeiv2_system gsys;
+    /* One-step methods that take the start derivative and give the end one
+     * (the Runge-Kutta family): driven by our own accept/reject loop, which
+     * reuses the end derivative as the next start derivative and as the
+     * dense output's; the multistep methods go through gsl's evolve. */
+    int own_loop;
     double theta;
     double h;        /* current step-size guess [rad] */
     double max_step; /* [rad] */
     double *y;
     double *y_save;
+    double *y_try;  /* trial state of the own loop */
+    double *yerr;   /* its error estimate */
     double *g_prev; /* state-event function values at the last accepted step */
     double *jac_f0;
     double *jac_f1;
@@ -47,7 +54,14 @@ struct ds_integrator {
     double *dy_a; /* derivative at the start of the step (dense output) */
     double *dy_b; /* derivative at its end */
     double *y_s;  /* interpolated state */
-    int dy_a_valid;
+    double *dy_s; /* interpolated derivative */
+    double theta_a;
+    double theta_o; /* origin of a step being re-integrated (redo_to) */
+    double *y_o;
+    double *dy_o;
+    double sampled_to; /* samples up to this angle have been emitted */
+    int dy_a_valid;    /* dy_a = f(theta, y) of the current state */
+    int dy_b_valid;    /* dy_b = f(theta, y): the last step's end derivative */
     ds_sample_hook hook;
     atomic_int *interrupt; /* set by another thread: return at the next step */
     long steps;
@@ -170,9 +184,17 @@ int ds_integrator_new(ds_integrator **out, ds_system *sys, const ds_integrator_s
     in->dy_a = calloc(n, sizeof *in->y);
     in->dy_b = calloc(n, sizeof *in->y);
     in->y_s = calloc(n, sizeof *in->y);
+    in->dy_s = calloc(n, sizeof *in->y);
+    in->y_try = calloc(n, sizeof *in->y);
+    in->y_o = calloc(n, sizeof *in->y);
+    in->dy_o = calloc(n, sizeof *in->y);
+    in->yerr = calloc(n, sizeof *in->y);
+    in->own_loop = type->can_use_dydt_in && type->gives_exact_dydt_out &&
+                   strcmp(set->stepper, "msadams") != 0 && strcmp(set->stepper, "msbdf") != 0;
     in->gsys = (gsl_odeiv2_system){jac_rhs, jac_fd, n, in};
     if (in->y && in->y_save && in->g_prev && in->jac_f0 && in->jac_f1 && in->jac_y && in->y_a &&
-        in->g && in->dy_a && in->dy_b && in->y_s)
+        in->g && in->dy_a && in->dy_b && in->y_s && in->dy_s && in->y_try && in->yerr &&
+        in->y_o && in->dy_o)
         in->driver = gsl_odeiv2_driver_alloc_scaled_new(&in->gsys, type, in->h, set->abs_tol,
                                                         set->rel_tol, 1.0, 0.0, sys->scale);
     if (in->driver == NULL) {
@@ -200,6 +222,11 @@ void ds_integrator_free(ds_integrator *in)
     free(in->dy_a);
     free(in->dy_b);
     free(in->y_s);
+    free(in->dy_s);
+    free(in->y_try);
+    free(in->y_o);
+    free(in->dy_o);
+    free(in->yerr);
     free(in);
 }
 
@@ -225,6 +252,7 @@ static void reset(ds_integrator *in)
     gsl_odeiv2_evolve_reset(in->driver->e);
     gsl_odeiv2_step_reset(in->driver->s);
     in->dy_a_valid = 0;
+    in->dy_b_valid = 0;
 }
 
 void ds_integrator_reset(ds_integrator *in)
@@ -319,44 +347,155 @@ static int map_gsl(ds_integrator *in, int status, ds_error *err)
                    in->type->name, deg, gsl_strerror(status));
 }
 
-/* One evolve step toward t1 with the saved state restored on failure. */
-static int step_to(ds_integrator *in, double t1, ds_error *err)
+static int rhs_at(ds_integrator *in, double theta, const double *y, double *dy, ds_error *err)
 {
-    int n = in->sys->n;
+    int rc = gsl_rhs(theta, y, dy, in->sys);
+    return rc == GSL_SUCCESS ? DS_OK : map_gsl(in, rc, err);
+}
+
+/* Smallest step before a failing step is given up [rad]. */
+#define MIN_STEP 1e-12
+
+static void swap(double **a, double **b)
+{
+    double *t = *a;
+    *a = *b;
+    *b = t;
+}
+
+/* One accepted step of a Runge-Kutta method from (theta, y) toward
+ * theta1, with gsl's step and control objects: the start derivative is the
+ * previous step's end derivative (no evaluation), the end derivative is
+ * kept for the next step and the dense output.  A trial whose derivative
+ * asks for a smaller step (DS_RHS_RETRY) is halved. */
+static int own_step(ds_integrator *in, double theta1, ds_error *err)
+{
+    const size_t bytes = (size_t)in->sys->n * sizeof *in->y;
+    if (in->dy_b_valid) { /* the last step's end derivative starts this one */
+        swap(&in->dy_a, &in->dy_b);
+        in->dy_b_valid = 0;
+        in->dy_a_valid = 1;
+    }
+    if (!in->dy_a_valid) {
+        int rc = rhs_at(in, in->theta, in->y, in->dy_a, err);
+        if (rc != DS_OK)
+            return rc;
+        in->dy_a_valid = 1;
+    }
+    const double guess = fmin(in->h, in->max_step);
+    double h = guess;
+    for (;;) {
+        int final = 0;
+        if (h >= theta1 - in->theta) {
+            h = theta1 - in->theta;
+            final = 1;
+        }
+        memcpy(in->y_try, in->y, bytes);
+        int st = gsl_odeiv2_step_apply(in->driver->s, in->theta, h, in->y_try, in->yerr,
+                                       in->dy_a, in->dy_b, &in->gsys);
+        if (st == GSL_EBADFUNC)
+            return map_gsl(in, st, err);
+        if (st != GSL_SUCCESS) { /* a trial stage out of range: a smaller step */
+            h *= 0.5;
+            if (h < MIN_STEP)
+                return map_gsl(in, st, err);
+            continue;
+        }
+        double h_new = h;
+        int adj = gsl_odeiv2_control_hadjust(in->driver->c, in->driver->s, in->y_try, in->yerr,
+                                             in->dy_b, &h_new);
+        if (adj == GSL_ODEIV_HADJ_DEC && h_new < h) {
+            h = h_new;
+            if (h < MIN_STEP)
+                return map_gsl(in, GSL_FAILURE, err);
+            continue;
+        }
+        memcpy(in->y_a, in->y, bytes);
+        in->theta_a = in->theta;
+        swap(&in->y, &in->y_try);
+        in->theta = final ? theta1 : in->theta + h;
+        in->dy_b_valid = 1;
+        /* A step cut short by its end point says nothing about the step
+         * the solution allows: keep the earlier guess if it was larger. */
+        in->h = h_new;
+        return DS_OK;
+    }
+}
+
+/* One accepted step through gsl's evolve (multistep methods), the state
+ * restored on failure because one gsl failure path leaves the rejected
+ * state in y; the end derivative is computed when the dense output needs it. */
+static int evolve_step(ds_integrator *in, double theta1, ds_error *err)
+{
+    const size_t bytes = (size_t)in->sys->n * sizeof *in->y;
+    if (!in->dy_a_valid) {
+        int rc = rhs_at(in, in->theta, in->y, in->dy_a, err);
+        if (rc != DS_OK)
+            return rc;
+        in->dy_a_valid = 1;
+    }
     double theta_save = in->theta;
-    memcpy(in->y_save, in->y, (size_t)n * sizeof *in->y);
+    memcpy(in->y_save, in->y, bytes);
     double h = fmin(in->h, in->max_step);
     int status = gsl_odeiv2_evolve_apply(in->driver->e, in->driver->c, in->driver->s, &in->gsys,
-                                         &in->theta, t1, &h, in->y);
+                                         &in->theta, theta1, &h, in->y);
     if (status != GSL_SUCCESS) {
         in->theta = theta_save;
-        memcpy(in->y, in->y_save, (size_t)n * sizeof *in->y);
+        memcpy(in->y, in->y_save, bytes);
         reset(in);
         return map_gsl(in, status, err);
     }
     if (h > 0)
         in->h = h;
+    memcpy(in->y_a, in->y_save, bytes);
+    in->theta_a = theta_save;
+    int rc = rhs_at(in, in->theta, in->y, in->dy_b, err);
+    if (rc != DS_OK)
+        return rc;
+    in->dy_b_valid = 0;
     return DS_OK;
 }
 
-/* Integrate from the saved state exactly to t1 (restores first). */
-static int redo_to(ds_integrator *in, double theta0, const double *y0, double t1, ds_error *err)
+/* One accepted step toward theta1; afterwards (theta_a, y_a, dy_a) and
+ * (theta, y, dy_b) describe it. */
+static int step_to(ds_integrator *in, double theta1, ds_error *err)
 {
-    int n = in->sys->n;
-    in->theta = theta0;
-    memcpy(in->y, y0, (size_t)n * sizeof *in->y);
-    reset(in);
-    while (in->theta < t1) {
-        int rc = step_to(in, fmin(t1, in->theta + in->max_step), err);
-        if (rc != DS_OK)
-            return rc;
-    }
-    return DS_OK;
+    return in->own_loop ? own_step(in, theta1, err) : evolve_step(in, theta1, err);
+}
+
+/* The next step's start derivative: after a step dy_b, else dy_a. */
+static void promote_end_derivative(ds_integrator *in)
+{
+    if (in->own_loop)
+        return; /* own_step swaps when it starts */
+    swap(&in->dy_a, &in->dy_b);
+    in->dy_a_valid = 1;
+}
+
+/* Cubic Hermite interpolant of the last step at theta: state and derivative. */
+static void dense(const ds_integrator *in, double theta, double *y, double *dy)
+{
+    const int n = in->sys->n;
+    const double h = in->theta - in->theta_a;
+    const double u = h > 0 ? (theta - in->theta_a) / h : 1.0;
+    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
+    const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+    for (int i = 0; i < n; i++)
+        y[i] =
+            h00 * in->y_a[i] + h10 * h * in->dy_a[i] + h01 * in->y[i] + h11 * h * in->dy_b[i];
+    if (dy == NULL)
+        return;
+    /* d/dtheta of the basis */
+    const double d00 = 6 * u * (u - 1) / h, d10 = (1 - u) * (1 - 3 * u);
+    const double d01 = -d00, d11 = u * (3 * u - 2);
+    for (int i = 0; i < n; i++)
+        dy[i] = d00 * in->y_a[i] + d10 * in->dy_a[i] + d01 * in->y[i] + d11 * in->dy_b[i];
 }
 
 void ds_integrator_set_state(ds_integrator *in, double theta, const double *y, double h)
 {
     in->theta = theta;
+    in->sampled_to = theta;
     memcpy(in->y, y, (size_t)in->sys->n * sizeof *in->y);
     in->h = h;
     reset(in);
@@ -366,6 +505,7 @@ void ds_integrator_set_state(ds_integrator *in, double theta, const double *y, d
 int ds_integrator_start(ds_integrator *in, double theta0, ds_error *err)
 {
     in->theta = theta0;
+    in->sampled_to = theta0;
     in->steps = 0;
     in->y[0] = 0.0;
     ds_signals s;
@@ -380,25 +520,110 @@ int ds_integrator_start(ds_integrator *in, double theta0, ds_error *err)
     return handle_events(in, err);
 }
 
-typedef double (*root_fn)(ds_integrator *in, void *ctx);
-
-/* Illinois-modified regula falsi for g(theta) rising through zero between
- * the start of the step (theta_a, y_a) and theta_b; each trial is
- * re-integrated from the start of the step.  Leaves the state at the root. */
-static int locate(ds_integrator *in, double theta_a, const double *y_a, double theta_b,
-                  double g_lo, double g_hi, root_fn g, void *ctx, ds_error *err)
+/* Root of f(u) rising through 0 on u in [0, 1] (f(0) < 0 <= f(1)) by
+ * Illinois regula falsi, to |u| 1e-13. */
+typedef double (*unit_fn)(ds_integrator *in, double u, void *ctx);
+static double unit_root(ds_integrator *in, unit_fn f, void *ctx, double f_lo, double f_hi)
 {
-    double lo = theta_a, hi = theta_b;
+    double lo = 0.0, hi = 1.0;
     int side = 0;
-    for (int it = 0; it < 60; it++) {
-        double tm = hi - g_hi * (hi - lo) / (g_hi - g_lo);
-        if (!(tm > lo && tm < hi))
-            tm = 0.5 * (lo + hi);
-        int rc = redo_to(in, theta_a, y_a, tm, err);
+    for (int it = 0; it < 100 && hi - lo > 1e-13; it++) {
+        double um = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+        if (!(um > lo && um < hi))
+            um = 0.5 * (lo + hi);
+        double fm = f(in, um, ctx);
+        if (fm == 0.0)
+            return um;
+        if (fm < 0) {
+            lo = um;
+            f_lo = fm;
+            if (side == -1)
+                f_hi *= 0.5;
+            side = -1;
+        } else {
+            hi = um;
+            f_hi = fm;
+            if (side == 1)
+                f_lo *= 0.5;
+            side = 1;
+        }
+    }
+    return hi; /* the first point at or past the root */
+}
+
+static double time_on_step(ds_integrator *in, double u, void *ctx)
+{
+    const double theta = in->theta_a + u * (in->theta - in->theta_a);
+    dense(in, theta, in->y_s, NULL);
+    return in->y_s[0] - *(const double *)ctx;
+}
+
+static double event_on_step(ds_integrator *in, double u, void *ctx)
+{
+    const int i = *(const int *)ctx;
+    const double theta = in->theta_a + u * (in->theta - in->theta_a);
+    dense(in, theta, in->y_s, NULL);
+    const ds_system_entry *e = &in->sys->entries[i];
+    ds_signals s;
+    ds_system_signals(in->sys, theta, in->y_s, &s);
+    return e->ops->state_event(e->self, &s, in->y_s + e->offset);
+}
+
+static int emit_samples(ds_integrator *in);
+static int accept(ds_integrator *in, ds_error *err);
+
+/* Keeps the start of the last step as the origin of re-integrations. */
+static void save_origin(ds_integrator *in)
+{
+    const size_t bytes = (size_t)in->sys->n * sizeof *in->y;
+    in->theta_o = in->theta_a;
+    memcpy(in->y_o, in->y_a, bytes);
+    memcpy(in->dy_o, in->dy_a, bytes);
+}
+
+/* Re-integrate from the origin exactly to theta1 (inside the step that
+ * was taken from it); a step the error control cuts short on the way is
+ * accepted like any other (samples, accept_step). */
+static int redo_to(ds_integrator *in, double theta1, ds_error *err)
+{
+    const size_t bytes = (size_t)in->sys->n * sizeof *in->y;
+    in->theta = in->theta_o;
+    memcpy(in->y, in->y_o, bytes);
+    memcpy(in->dy_a, in->dy_o, bytes);
+    in->dy_b_valid = 0;
+    in->dy_a_valid = 1;
+    const double h_keep = in->h;
+    int rc = DS_OK;
+    while (rc == DS_OK && in->theta < theta1) {
+        rc = step_to(in, theta1, err);
+        if (rc == DS_OK && in->theta < theta1) {
+            rc = emit_samples(in);
+            if (rc == DS_OK)
+                rc = accept(in, err);
+            promote_end_derivative(in);
+        }
+    }
+    in->h = h_keep;
+    return rc;
+}
+
+/* After a step that crossed a state event: the state-event function is
+ * refined to |g| < 1e-9 by secant steps re-integrated from the start of
+ * the step (the first from the interpolant's root). */
+static int locate_event(ds_integrator *in, int i, double u, ds_error *err)
+{
+    double lo = in->theta_a, hi = in->theta;
+    double g_lo = in->g_prev[i], g_hi = in->g[i];
+    double tm = lo + u * (hi - lo);
+    save_origin(in);
+    int side = 0;
+    for (int it = 0; it < 40; it++) {
+        int rc = redo_to(in, tm, err);
         if (rc != DS_OK)
             return rc;
-        double gm = g(in, ctx);
-        if (fabs(gm) < 1e-10 || hi - lo < 1e-11)
+        state_events(in, in->theta, in->y, in->g);
+        double gm = in->g[i];
+        if (fabs(gm) < 1e-9 || hi - lo < 1e-12)
             return DS_OK;
         if (gm < 0) {
             lo = tm;
@@ -413,71 +638,96 @@ static int locate(ds_integrator *in, double theta_a, const double *y_a, double t
                 g_lo *= 0.5;
             side = 1;
         }
+        tm = hi - g_hi * (hi - lo) / (g_hi - g_lo);
+        if (!(tm > lo && tm < hi))
+            tm = 0.5 * (lo + hi);
     }
     return DS_OK;
 }
 
-static double event_g(ds_integrator *in, void *ctx)
-{
-    int i = *(int *)ctx;
-    state_events(in, in->theta, in->y, in->g);
-    return in->g[i];
-}
-
-/* Time relative to the target, scaled so the tolerance is in seconds. */
-static double time_g(ds_integrator *in, void *ctx)
-{
-    return (in->y[0] - *(double *)ctx) * 1e3;
-}
-
-static int rhs_at(ds_integrator *in, double theta, const double *y, double *dy, ds_error *err)
-{
-    int rc = gsl_rhs(theta, y, dy, in->sys);
-    return rc == GSL_SUCCESS ? DS_OK : map_gsl(in, rc, err);
-}
-
-/* Dense output for samples in (theta_a, in->theta]. */
-static int emit_samples(ds_integrator *in, double theta_a, const double *y_a, ds_error *err)
+/* Dense output for samples in (theta_a, theta]: state and derivative from
+ * the step's interpolant, no extra evaluation. */
+static int emit_samples(ds_integrator *in)
 {
     if (in->hook.sample == NULL)
         return DS_OK;
     /* Samples within 1e-9 rad past the step end belong to this step. */
     const double reach = in->theta + 1e-9;
-    double ts = in->hook.next_sample(in->hook.user, theta_a);
-    if (!(ts <= reach))
-        return DS_OK;
-    int n = in->sys->n, rc;
-    if (!in->dy_a_valid && (rc = rhs_at(in, theta_a, y_a, in->dy_a, err)) != DS_OK)
-        return rc;
-    if ((rc = rhs_at(in, in->theta, in->y, in->dy_b, err)) != DS_OK)
-        return rc;
-    const double h = in->theta - theta_a;
+    double ts = in->hook.next_sample(in->hook.user, fmax(in->theta_a, in->sampled_to));
+    in->sampled_to = fmax(in->sampled_to, in->theta);
     for (; ts <= reach; ts = in->hook.next_sample(in->hook.user, ts)) {
-        double u = h > 0 ? (ts - theta_a) / h : 1.0;
-        double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
-        double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-        for (int i = 0; i < n; i++)
-            in->y_s[i] =
-                h00 * y_a[i] + h10 * h * in->dy_a[i] + h01 * in->y[i] + h11 * h * in->dy_b[i];
-        rc = in->hook.sample(in->hook.user, ts, in->y_s);
+        dense(in, fmin(ts, in->theta), in->y_s, in->dy_s);
+        int rc = in->hook.sample(in->hook.user, ts, in->y_s, in->dy_s);
         if (rc != DS_OK)
             return rc; /* the hook's owner has said why in err */
     }
-    memcpy(in->dy_a, in->dy_b, (size_t)n * sizeof *in->dy_a);
-    in->dy_a_valid = 1;
     return DS_OK;
+}
+
+/* Outputs of the accepted state (manifold gas first, so that every
+ * component's accept_step sees the same state), then each component's
+ * accept_step with the step as a continuous function. */
+static int accept(ds_integrator *in, ds_error *err)
+{
+    ds_system *sys = in->sys;
+    ds_signals s;
+    ds_system_signals(sys, in->theta, in->y, &s);
+    for (int i = 0; i < sys->count; i++) {
+        ds_system_entry *e = &sys->entries[i];
+        if (e->ops->prepare != NULL)
+            e->ops->prepare(e->self, &s, in->y + e->offset);
+    }
+    for (int i = 0; i < sys->count; i++) {
+        ds_system_entry *e = &sys->entries[i];
+        if (e->ops->accept_step == NULL)
+            continue;
+        const ds_step st = {in->theta_a,          in->theta,         in->y_a + e->offset,
+                            in->dy_a + e->offset, in->y + e->offset, in->dy_b + e->offset};
+        s.step = &st;
+        int r = e->ops->accept_step(e->self, &s, in->y + e->offset);
+        if (r != DS_OK)
+            return component_fail(in, i, r, err);
+    }
+    return DS_OK;
+}
+
+/* Where the time reaches t_end inside a step that would end at theta + h:
+ * dt/dtheta = 1/omega with omega's slope, solved for the angle. */
+static double time_target_angle(const ds_integrator *in, double t_end)
+{
+    const ds_system *sys = in->sys;
+    const double w = sys->omega_index > 0 ? in->y[sys->omega_index] : sys->omega;
+    const double dt = t_end - in->y[0];
+    if (!(w > 0) || !(dt > 0))
+        return in->theta;
+    double dtheta = w * dt;
+    const double *dy = in->dy_b_valid ? in->dy_b : in->dy_a_valid ? in->dy_a : NULL;
+    if (dy != NULL && sys->omega_index > 0) {
+        /* t(theta) = t0 + d/w - w' d^2 / (2 w^2): one Newton step */
+        const double wp = dy[sys->omega_index];
+        const double f = dtheta / w - wp * dtheta * dtheta / (2 * w * w) - dt;
+        const double fp = 1.0 / w - wp * dtheta / (w * w);
+        if (fp > 0)
+            dtheta -= f / fp;
+    }
+    return in->theta + dtheta;
 }
 
 int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_error *err)
 {
     ds_system *sys = in->sys;
-    int n = sys->n;
-    double *y_a = in->y_a;
     double *g = in->g;
     int rc = DS_OK;
     const double eps = 1e-12;
     int time_reached = 0;
     const long step_limit = in->steps + DS_INTEGRATOR_MAX_STEPS;
+    /* Time targets closer than this are landed on by setting the time
+     * state [s]: far below the integration error of the time. */
+    const double t_snap = 1e-10;
+    if (isfinite(t_end) && fabs(in->y[0] - t_end) <= t_snap) {
+        in->y[0] = t_end;
+        return DS_OK;
+    }
     while (rc == DS_OK && !time_reached && in->theta < theta_end - eps) {
         /* The next fixed event of any component. */
         double target = theta_end;
@@ -489,8 +739,6 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
                 target = ev;
         }
         while (rc == DS_OK && in->theta < target - eps) {
-            double theta_a = in->theta;
-            memcpy(y_a, in->y, (size_t)n * sizeof *y_a);
             if (in->interrupt != NULL &&
                 atomic_exchange_explicit(in->interrupt, 0, memory_order_acq_rel)) {
                 rc = ds_fail(err, DS_ERR_INTERRUPTED,
@@ -507,55 +755,69 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
                     (long)DS_INTEGRATOR_MAX_STEPS, in->theta * 180.0 / M_PI, in->type->name);
                 break;
             }
-            rc = step_to(in, fmin(target, in->theta + in->max_step), err);
+            /* Aim the step at the angle where the time target falls, when
+             * it is within reach. */
+            double end = fmin(target, in->theta + in->max_step);
+            if (isfinite(t_end)) {
+                double at = time_target_angle(in, t_end);
+                if (at < in->theta + fmin(in->h, in->max_step) && at < end)
+                    end = fmax(at, in->theta + 1e-12);
+            }
+            rc = step_to(in, end, err);
             if (rc != DS_OK)
                 break;
             in->steps++;
-            /* State events: g rising through zero inside the step. */
+            /* Roots inside the step, earliest first: state events (g rising
+             * through zero) and the time target, each on the interpolant. */
             state_events(in, in->theta, in->y, g);
-            int fired = -1;
+            double first = INFINITY;
+            int fired = -1; /* state event, or -2: the time target */
             for (int i = 0; i < sys->count; i++)
-                if (!isnan(in->g_prev[i]) && !isnan(g[i]) && in->g_prev[i] < 0 && g[i] >= 0)
-                    fired = i;
+                if (!isnan(in->g_prev[i]) && !isnan(g[i]) && in->g_prev[i] < 0 && g[i] >= 0) {
+                    double u = unit_root(in, event_on_step, &i, in->g_prev[i], g[i]);
+                    if (u < first) {
+                        first = u;
+                        fired = i;
+                    }
+                }
+            if (isfinite(t_end) && in->y[0] >= t_end - t_snap) {
+                double u = in->y[0] <= t_end + t_snap
+                               ? 1.0
+                               : unit_root(in, time_on_step, &t_end, in->y_a[0] - t_end,
+                                           in->y[0] - t_end);
+                if (u <= first) {
+                    first = u;
+                    fired = -2;
+                }
+            }
             if (fired >= 0) {
-                rc = locate(in, theta_a, y_a, in->theta, in->g_prev[fired], g[fired], event_g,
-                            &fired, err);
-            } else if (in->y[0] >= t_end) {
-                double t0 = y_a[0];
-                rc = locate(in, theta_a, y_a, in->theta, (t0 - t_end) * 1e3,
-                            (in->y[0] - t_end) * 1e3, time_g, &t_end, err);
-                time_reached = 1;
+                rc = locate_event(in, fired, first, err);
+            } else if (fired == -2) {
+                if (first < 1.0) {
+                    save_origin(in);
+                    rc = redo_to(in, in->theta_a + first * (in->theta - in->theta_a), err);
+                }
+                if (rc == DS_OK) {
+                    in->y[0] = t_end; /* within t_snap, or the interpolant's root */
+                    time_reached = 1;
+                }
             }
             if (rc == DS_OK)
-                rc = emit_samples(in, theta_a, y_a, err);
-            ds_signals s;
-            ds_system_signals(sys, in->theta, in->y, &s);
-            /* Outputs of the accepted state first (manifold gas), so that
-             * every component's accept_step sees the same state. */
-            for (int i = 0; i < sys->count; i++) {
-                ds_system_entry *e = &sys->entries[i];
-                if (e->ops->prepare != NULL)
-                    e->ops->prepare(e->self, &s, in->y + e->offset);
-            }
-            for (int i = 0; i < sys->count && rc == DS_OK; i++) {
-                ds_system_entry *e = &sys->entries[i];
-                int r = e->ops->accept_step
-                            ? e->ops->accept_step(e->self, &s, in->y + e->offset)
-                            : DS_OK;
-                if (r != DS_OK)
-                    rc = component_fail(in, i, r, err);
-            }
+                rc = emit_samples(in);
+            if (rc == DS_OK)
+                rc = accept(in, err);
             if (rc != DS_OK)
                 break;
             if (fired >= 0) {
                 rc = handle_events(in, err);
                 continue;
             }
+            state_events(in, in->theta, in->y, in->g_prev);
             if (time_reached) {
-                state_events(in, in->theta, in->y, in->g_prev);
+                in->dy_b_valid = 0; /* the time state was set */
                 break;
             }
-            state_events(in, in->theta, in->y, in->g_prev);
+            promote_end_derivative(in);
         }
         if (rc == DS_OK && !time_reached && in->theta >= target - eps)
             rc = handle_events(in, err);

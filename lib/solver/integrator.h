@@ -44,12 +44,13 @@ int ds_integrator_start(ds_integrator *in, double theta0, ds_error *err);
 int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_error *err);
 
 /* Dense output: next_sample(user, theta) gives the next sample angle
- * strictly after theta (or INFINITY); sample(user, theta, y) is called at
- * each with the state interpolated by cubic Hermite within the step.  A
- * nonzero return from sample stops the run with that status. */
+ * strictly after theta (or INFINITY); sample(user, theta, y, dy) is called
+ * at each with the state and its derivative interpolated by cubic Hermite
+ * within the step (no evaluation of the system).  A nonzero return from
+ * sample stops the run with that status. */
 typedef struct ds_sample_hook {
     double (*next_sample)(void *user, double theta);
-    int (*sample)(void *user, double theta, const double *y);
+    int (*sample)(void *user, double theta, const double *y, const double *dy);
     void *user;
 } ds_sample_hook;
 void ds_integrator_set_sample_hook(ds_integrator *in, const ds_sample_hook *hook);

@@ -87,6 +87,7 @@ void ds_system_signals(const ds_system *sys, double theta, const double *y, ds_s
     s->omega = sys->omega_index > 0 ? y[sys->omega_index] : sys->omega;
     s->alpha = sys->alpha;
     s->range = NULL;
+    s->step = NULL;
 }
 
 int ds_system_rhs(ds_system *sys, double theta, const double *y, double *dy)

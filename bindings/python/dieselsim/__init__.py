@@ -16,7 +16,7 @@ from .enums import (CycleQuantity, CylinderValue, EngineCycle, EngineValue, Heat
                     TurboValue, WastegatePort, WastegateValue)
 from .errors import (CallbackError, DieselSimError, InvalidArgumentError, LibraryNotFoundError,
                      NotConvergedError, OutOfMemoryError, OverspeedError, SimulationError,
-                     StallError, StateError, SurgeError, InterruptError, UnknownNameError,
+                     StallError, StateError, SurgeError, InterruptError, IOFailedError, UnknownNameError,
                      VersionError)
 
 __version__ = "%d.%d.%d" % REQUIRED_VERSION
@@ -32,7 +32,8 @@ __all__ = [
     "TurboValue", "WastegatePort", "WastegateValue",
     "DieselSimError", "LibraryNotFoundError", "InvalidArgumentError", "UnknownNameError",
     "VersionError", "OutOfMemoryError", "StateError", "SimulationError", "NotConvergedError",
-    "StallError", "OverspeedError", "SurgeError", "InterruptError", "CallbackError",
+    "StallError", "OverspeedError", "SurgeError", "InterruptError", "IOFailedError",
+    "CallbackError",
 ]
 
 

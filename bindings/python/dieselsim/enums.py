@@ -32,6 +32,7 @@ class Status(IntEnum):
     ERR_OVERSPEED = -13
     ERR_SURGE = -14
     ERR_INTERRUPTED = -15
+    ERR_IO = -16
 
 
 class LogLevel(IntEnum):

@@ -72,6 +72,10 @@ class InterruptError(SimulationError):
     the last accepted step stays readable and the next advance goes on."""
 
 
+class IOFailedError(DieselSimError):
+    """A file could not be written (DS_ERR_IO), e.g. the CSV recorder's."""
+
+
 class CallbackError(DieselSimError):
     """A callback asked to stop the run (DS_ERR_CALLBACK).  A callback that
     raises stops the run with its own exception instead."""
@@ -93,6 +97,7 @@ _BY_STATUS = {
     Status.ERR_OVERSPEED: OverspeedError,
     Status.ERR_SURGE: SurgeError,
     Status.ERR_INTERRUPTED: InterruptError,
+    Status.ERR_IO: IOFailedError,
 }
 
 

@@ -64,6 +64,9 @@ snapshot_test = executable('test_snapshot', 'test_snapshot.c',
                            dependencies: [dieselsim_dep, check_dep, m_dep, thread_dep])
 test('snapshot', snapshot_test, env: test_env, protocol: 'tap', suite: 'reliability',
      timeout: 300)
+solver_test = executable('test_solver', 'test_solver.c',
+                         dependencies: [dieselsim_dep, check_dep, m_dep])
+test('solver', solver_test, env: test_env, protocol: 'tap', suite: 'solver', timeout: 900)
 bad_input_test = executable('test_bad_input', 'test_bad_input.c',
                             dependencies: [dieselsim_dep, check_dep, m_dep])
 test('bad_input', bad_input_test, env: test_env, protocol: 'tap', suite: 'reliability')

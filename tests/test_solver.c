@@ -1,0 +1,195 @@
+/* The solver core seen from the public API: co-simulation calls end exactly
+ * on the time the host accumulates, events inside one step are handled in
+ * time order, and peaks come from the interpolant. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "dieselsim/dieselsim.h"
+#include "testing.h"
+
+#include "../examples/ddc60_engine.h"
+
+/* 10^5 calls of 1 ms in all, over four kinds of run. */
+#define CALLS_PER_CASE 25000
+
+typedef struct landing_case {
+    const char *name;
+    ddc60_air_path air;
+    double start_rpm, fuel_before, fuel_after, load_before, load_after, load_slope;
+} landing_case;
+
+static const landing_case landing_cases[] = {
+    /* the paper's fueling step: idle fuel, then full-load fuel at 1 s */
+    {"fueling step", DDC60_PRESCRIBED, 600.0, 20e-6, DDC60_FULL_LOAD_FUEL_MG * 1e-6, 0.0,
+     1500.0, 0.0},
+    /* the ramp load: full-load fuel, load rising 30 N m/s */
+    {"ramp load", DDC60_PRESCRIBED, 1800.0, 150e-6, 150e-6, 800.0, 800.0, 30.0},
+    /* idle: 600 rpm at idle fuel */
+    {"idle", DDC60_PRESCRIBED, 600.0, DDC60_IDLE_FUEL_MG * 1e-6, DDC60_IDLE_FUEL_MG * 1e-6, 0.0,
+     0.0, 0.0},
+    /* a turbocharged tip-in at 1200 rpm */
+    {"turbo tip-in", DDC60_TURBO, 1200.0, 40e-6, 160e-6, 200.0, 1100.0, 0.0},
+};
+
+START_TEST(advance_time_ends_exactly_on_the_accumulated_time)
+{
+    const landing_case *lc = &landing_cases[_i];
+    ddc60 d;
+    ck_assert_int_eq(ddc60_open(&d, lc->air, 60.0), DS_OK);
+    ds_engine_set_fuel(d.eng, lc->fuel_before);
+    ds_drivetrain_set_load_torque(d.dt, lc->load_before);
+    ck_assert_int_eq(ds_engine_start(d.eng, lc->start_rpm), DS_OK);
+    const double dt = 1e-3;
+    double host = 0.0; /* the host's clock, accumulated as the library does */
+    for (int k = 0; k < CALLS_PER_CASE; k++) {
+        if (k == 1000)
+            ds_engine_set_fuel(d.eng, lc->fuel_after);
+        ds_drivetrain_set_load_torque(d.dt, (k < 1000 ? lc->load_before : lc->load_after) +
+                                                lc->load_slope * host);
+        int rc = ds_engine_advance_time(d.eng, dt);
+        ck_assert_msg(rc == DS_OK, "%s, call %d: %s", lc->name, k, ds_engine_last_error(d.eng));
+        host += dt;
+        double t;
+        ds_engine_value(d.eng, DS_EV_TIME, &t);
+        ck_assert_msg(t == host, "%s, call %d: engine at %.17g s, host at %.17g s", lc->name, k,
+                      t, host);
+    }
+    double rpm, cycles, evals;
+    ds_engine_value(d.eng, DS_EV_SPEED, &rpm);
+    ds_engine_value(d.eng, DS_EV_CYCLE, &cycles);
+    ds_engine_solver_stat(d.eng, DS_STAT_RHS_EVALS, &evals);
+    fprintf(stderr,
+            "%s: %d calls of 1 ms end on the host's clock; %.0f rpm, %.0f evaluations "
+            "per cycle\n",
+            lc->name, CALLS_PER_CASE, rpm, evals / cycles);
+    ddc60_close(&d);
+}
+END_TEST
+
+/* Two cylinders firing 0.5 deg apart and a co-simulation step of 20 us
+ * (0.25 deg at 2100 rpm): steps hold two ignitions and time targets at
+ * once.  Handled earliest first, each cylinder ignites where it would alone
+ * and where a run driven by crank angle (no time targets) ignites it. */
+static void two_cylinder_run(double chunk_s, double *soc1, double *soc2, double *peak1)
+{
+    ds_context *ctx;
+    ds_context_new(&ctx);
+    ds_manifold *im, *em;
+    ds_manifold_new(&im, ctx, DS_MANIFOLD_PRESCRIBED, DDC60_BOOST_PA, DDC60_INTAKE_T, 0.0);
+    ds_manifold_new(&em, ctx, DS_MANIFOLD_PRESCRIBED, DDC60_EXHAUST_PA, DDC60_EXHAUST_T,
+                    DDC60_EXHAUST_FAR);
+    ds_engine *eng;
+    ds_engine_new(&eng, ctx);
+    ds_cylinder_options o;
+    ds_cylinder_options_init(&o, sizeof o);
+    const double delays[2] = {0.0, 0.5};
+    for (int i = 0; i < 2; i++) {
+        ds_cylinder *c;
+        ds_cylinder_new(&c, ctx, &o);
+        ds_cylinder_connect(c, DS_PORT_INTAKE, im);
+        ds_cylinder_connect(c, DS_PORT_EXHAUST, em);
+        ds_engine_add_cylinder(eng, c, delays[i]);
+        ds_cylinder_free(c);
+    }
+    ds_drivetrain *dt;
+    ds_drivetrain_new(&dt, ctx, 1e4); /* speed held: both cylinders see the same */
+    ds_engine_set_drivetrain(eng, dt);
+    ds_engine_set_fuel(eng, DDC60_FULL_LOAD_FUEL_MG * 1e-6);
+    ck_assert_int_eq(ds_engine_start(eng, DDC60_RATED_RPM), DS_OK);
+    const double cycle_s = 120.0 / DDC60_RATED_RPM;
+    if (chunk_s > 0) {
+        for (int k = 0; k < (int)(3.2 * cycle_s / chunk_s); k++)
+            ck_assert_int_eq(ds_engine_advance_time(eng, chunk_s), DS_OK);
+    } else {
+        ck_assert_int_eq(ds_engine_advance_angle(eng, 3.2 * 720.0), DS_OK);
+    }
+    ck_assert_int_eq(
+        ds_cylinder_cycle_value(ds_engine_cylinder(eng, 1), DS_CYCLE_COMBUSTION_START, soc1),
+        DS_OK);
+    ck_assert_int_eq(
+        ds_cylinder_cycle_value(ds_engine_cylinder(eng, 2), DS_CYCLE_COMBUSTION_START, soc2),
+        DS_OK);
+    ds_cylinder_cycle_value(ds_engine_cylinder(eng, 1), DS_CYCLE_PEAK_PRESSURE, peak1);
+    ds_engine_free(eng);
+    ds_drivetrain_free(dt);
+    ds_manifold_free(im);
+    ds_manifold_free(em);
+    ds_context_free(ctx);
+}
+
+START_TEST(ignitions_and_time_targets_in_one_step_are_handled_in_order)
+{
+    double a1, a2, ap, b1, b2, bp;
+    two_cylinder_run(0.0, &a1, &a2, &ap);
+    two_cylinder_run(2e-5, &b1, &b2, &bp);
+    /* same physics 0.5 deg apart: the same combustion start in each
+     * cylinder's own angle */
+    ck_assert_msg(fabs(a1 - a2) < 1e-3, "by angle: %.6f vs %.6f deg", a1, a2);
+    ck_assert_msg(fabs(b1 - b2) < 1e-3, "by time: %.6f vs %.6f deg", b1, b2);
+    ck_assert_msg(fabs(a1 - b1) < 1e-3, "angle-driven %.6f, time-driven %.6f deg", a1, b1);
+    ck_assert_msg(fabs(ap / bp - 1) < 1e-4, "peak pressure %.6g vs %.6g", ap, bp);
+}
+END_TEST
+
+/* A long step (30 deg allowed) at a loose tolerance: the peak comes from
+ * the interpolant, not from the step ends (on main before this change one
+ * step ran 354.9 -> 381.1 deg and the peak came out 18 % low). */
+START_TEST(peak_pressure_is_found_between_step_ends)
+{
+    double ref = 0, loose = 0;
+    for (int k = 0; k < 2; k++) {
+        ds_context *ctx;
+        ds_context_new(&ctx);
+        ds_manifold *im, *em;
+        ds_manifold_new(&im, ctx, DS_MANIFOLD_PRESCRIBED, DDC60_BOOST_PA, DDC60_INTAKE_T, 0.0);
+        ds_manifold_new(&em, ctx, DS_MANIFOLD_PRESCRIBED, DDC60_EXHAUST_PA, DDC60_EXHAUST_T,
+                        DDC60_EXHAUST_FAR);
+        ds_cylinder_options o;
+        ds_cylinder_options_init(&o, sizeof o);
+        ds_cylinder *c;
+        ds_cylinder_new(&c, ctx, &o);
+        ds_cylinder_connect(c, DS_PORT_INTAKE, im);
+        ds_cylinder_connect(c, DS_PORT_EXHAUST, em);
+        ds_cylinder_set_fuel(c, DDC60_FULL_LOAD_FUEL_MG * 1e-6);
+        ds_run_options ro;
+        ds_run_options_init(&ro, sizeof ro);
+        ro.stepper = k == 0 ? "rk8pd" : "rkck";
+        ro.rel_tol = ro.abs_tol = k == 0 ? 1e-10 : 1e-4;
+        ro.max_step_deg = k == 0 ? 0.5 : 30.0;
+        ro.periodic_tol = 1e-6;
+        int rc = ds_cylinder_run_periodic(c, DDC60_RATED_RPM, &ro, NULL);
+        ck_assert_msg(rc == DS_OK || rc == DS_ERR_NOT_CONVERGED, "%s",
+                      ds_cylinder_last_error(c));
+        ds_cylinder_cycle_value(c, DS_CYCLE_PEAK_PRESSURE, k == 0 ? &ref : &loose);
+        ds_cylinder_free(c);
+        ds_manifold_free(im);
+        ds_manifold_free(em);
+        ds_context_free(ctx);
+    }
+    ck_assert_msg(fabs(loose / ref - 1) < 2e-3, "peak %.6g vs reference %.6g (%+.3f %%)", loose,
+                  ref, 100 * (loose / ref - 1));
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("solver");
+    TCase *tc = tcase_create("landing");
+    tcase_set_timeout(tc, 600);
+    tcase_add_loop_test(tc, advance_time_ends_exactly_on_the_accumulated_time, 0,
+                        (int)(sizeof landing_cases / sizeof landing_cases[0]));
+    suite_add_tcase(s, tc);
+    const testing_case cases[] = {
+        {"event_order", ignitions_and_time_targets_in_one_step_are_handled_in_order},
+        {"interpolated_peak", peak_pressure_is_found_between_step_ends},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        TCase *t = tcase_create(cases[i].name);
+        tcase_set_timeout(t, 300);
+        tcase_add_test(t, cases[i].test);
+        suite_add_tcase(s, t);
+    }
+    return testing_run(s);
+}

@@ -52,6 +52,9 @@ engine_test = executable('test_engine', 'test_engine.c',
 test('engine', engine_test, env: test_env, protocol: 'tap', suite: 'engine', timeout: 600)
 bench_engine = executable('bench_engine', 'bench/bench_engine.c', dependencies: [dieselsim_dep, m_dep])
 benchmark('engine', bench_engine, timeout: 600)
+bench_transients = executable('bench_transients', 'bench/bench_transients.c',
+                              dependencies: [dieselsim_dep, m_dep])
+benchmark('transients', bench_transients, timeout: 3600)
 
 subdir('abi')
 subdir('install')

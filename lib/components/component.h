@@ -55,6 +55,11 @@ typedef struct ds_signals {
     /* In accept_step(): the step just accepted (the component's slice);
      * NULL elsewhere. */
     const ds_step *step;
+    /* sin and cos of theta, computed once per system evaluation so that
+     * each cylinder gets its own angle's by the addition theorem (valid
+     * when trig_valid is 1; ds_system_rhs sets them). */
+    int trig_valid;
+    double sin_theta, cos_theta;
 } ds_signals;
 
 /* Return codes of derivatives(): 0 ok; DS_RHS_RETRY asks the solver for a

@@ -94,6 +94,7 @@ struct ds_cylinder {
     double fuel_command;    /* [kg/cycle] */
     double fuel_injected;   /* total injected since the run began [kg] */
     double phase;           /* local = reference + phase [rad] */
+    double sin_phase, cos_phase;
     ds_cylinder_observer_fn observer;
     void *observer_user;
     cyl_cycle cyc;
@@ -216,6 +217,8 @@ void ds_cylinder_set_number(ds_cylinder *c, int number)
 void ds_cylinder_set_phase(ds_cylinder *c, double phase)
 {
     c->phase = phase;
+    c->sin_phase = sin(phase);
+    c->cos_phase = cos(phase);
 }
 
 /* ----- the derivative function ------------------------------------------ */
@@ -239,7 +242,11 @@ static int evaluate(ds_cylinder *c, const ds_signals *s, const double *y, double
     const double omega = s->omega;
     const double local = wrap(s->theta + c->phase);
     ds_crank_state k;
-    ds_crank_eval(&c->crank, local, &k);
+    if (s->trig_valid) /* sin, cos of theta + phase by the addition theorem */
+        ds_crank_eval_sc(&c->crank, s->sin_theta * c->cos_phase + s->cos_theta * c->sin_phase,
+                         s->cos_theta * c->cos_phase - s->sin_theta * c->sin_phase, &k);
+    else
+        ds_crank_eval(&c->crank, local, &k);
     const double ma = m - mfb, F = mfb / ma;
     ds_gas_props g;
     double p;
@@ -1054,6 +1061,7 @@ int ds_cylinder_new(ds_cylinder **out, ds_context *ctx, const ds_cylinder_option
     ds_context_ref(ctx);
     c->opts = full;
     c->port_enabled[0] = c->port_enabled[1] = 1;
+    c->cos_phase = 1.0; /* phase 0 until an engine or a periodic run sets it */
     configure(c);
     ds_ok(&c->err);
     ds_ok(&ctx->err);

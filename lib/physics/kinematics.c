@@ -22,8 +22,11 @@ void ds_crank_init(ds_crank *k, double bore, double stroke, double rod, double c
 
 void ds_crank_eval(const ds_crank *k, double theta, ds_crank_state *out)
 {
-    const double s = sin(theta);
-    const double c = cos(theta);
+    ds_crank_eval_sc(k, sin(theta), cos(theta), out);
+}
+
+void ds_crank_eval_sc(const ds_crank *k, double s, double c, ds_crank_state *out)
+{
     const double s2 = s * s;
     const double R2 = k->R * k->R;
     /* r = sqrt(R^2 - sin^2): rod obliquity term, r >= sqrt(R^2 - 1) > 0 */

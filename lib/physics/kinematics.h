@@ -35,6 +35,8 @@ void ds_crank_init(ds_crank *k, double bore, double stroke, double rod, double c
 
 /* Exact kinematics at theta [rad].  One sin, one cos and one sqrt. */
 void ds_crank_eval(const ds_crank *k, double theta, ds_crank_state *out);
+/* The same from sin(theta) and cos(theta) given (no trigonometric call). */
+void ds_crank_eval_sc(const ds_crank *k, double s, double c, ds_crank_state *out);
 
 /* Piston velocity [m/s] and acceleration [m/s^2] at speed omega [rad/s]
  * and angular acceleration alpha [rad/s^2]. */

@@ -88,6 +88,7 @@ void ds_system_signals(const ds_system *sys, double theta, const double *y, ds_s
     s->alpha = sys->alpha;
     s->range = NULL;
     s->step = NULL;
+    s->trig_valid = 0;
 }
 
 int ds_system_rhs(ds_system *sys, double theta, const double *y, double *dy)
@@ -97,6 +98,9 @@ int ds_system_rhs(ds_system *sys, double theta, const double *y, double *dy)
     sys->rhs_evals++;
     s.range = &sys->range;
     sys->range.quantity = NULL;
+    s.sin_theta = sin(theta);
+    s.cos_theta = cos(theta);
+    s.trig_valid = 1;
     if (!(s.omega > 0.0)) {
         sys->fail_entry = -1;
         return ds_out_of_range(&s, "crankshaft speed", "rad/s", s.omega, 0.0, INFINITY);

@@ -52,6 +52,9 @@ engine_test = executable('test_engine', 'test_engine.c',
 test('engine', engine_test, env: test_env, protocol: 'tap', suite: 'engine', timeout: 600)
 bench_engine = executable('bench_engine', 'bench/bench_engine.c', dependencies: [dieselsim_dep, m_dep])
 benchmark('engine', bench_engine, timeout: 600)
+bench_transients = executable('bench_transients', 'bench/bench_transients.c',
+                              dependencies: [dieselsim_dep, m_dep])
+benchmark('transients', bench_transients, timeout: 3600)
 
 subdir('abi')
 subdir('install')
@@ -64,6 +67,9 @@ snapshot_test = executable('test_snapshot', 'test_snapshot.c',
                            dependencies: [dieselsim_dep, check_dep, m_dep, thread_dep])
 test('snapshot', snapshot_test, env: test_env, protocol: 'tap', suite: 'reliability',
      timeout: 300)
+solver_test = executable('test_solver', 'test_solver.c',
+                         dependencies: [dieselsim_dep, check_dep, m_dep])
+test('solver', solver_test, env: test_env, protocol: 'tap', suite: 'solver', timeout: 900)
 bad_input_test = executable('test_bad_input', 'test_bad_input.c',
                             dependencies: [dieselsim_dep, check_dep, m_dep])
 test('bad_input', bad_input_test, env: test_env, protocol: 'tap', suite: 'reliability')

@@ -33,7 +33,8 @@ static const char *const status_names[] = {"DS_OK",
                                            "DS_ERR_STALL",
                                            "DS_ERR_OVERSPEED",
                                            "DS_ERR_SURGE",
-                                           "DS_ERR_INTERRUPTED"};
+                                           "DS_ERR_INTERRUPTED",
+                                           "DS_ERR_IO"};
 #define N_STATUS ((int)(sizeof status_names / sizeof status_names[0]))
 
 static void status_name(int status, char *buf, size_t size)
@@ -1090,6 +1091,26 @@ static void run_errors(int angle)
 {
     ddc60 d;
     run_callbacks(angle);
+    /* a CSV recorder writing to a full device: the advance that fills the
+     * recorder's buffer fails, and so does closing it */
+    if (open_engine(&d, DDC60_PRESCRIBED, DDC60_LOAD_INERTIA) == DS_OK) {
+        P(DS_OK, ds_engine_record_csv, d.eng, ENG,
+          ds_engine_record_csv(d.eng, "/dev/full", 0.01));
+        P(DS_OK, ds_engine_start, d.eng, ENG, ds_engine_start(d.eng, 1200.0));
+        advance(angle, DS_ERR_IO, d.eng, 0.2, 2000.0);
+        P(DS_ERR_IO, ds_engine_record_csv, d.eng, ENG, ds_engine_record_csv(d.eng, NULL, 1.0));
+        ddc60_close(&d);
+    }
+    /* a CSV recorder writing to a full device: the advance that fills the
+     * recorder's buffer fails, and so does closing it */
+    if (open_engine(&d, DDC60_PRESCRIBED, DDC60_LOAD_INERTIA) == DS_OK) {
+        P(DS_OK, ds_engine_record_csv, d.eng, ENG,
+          ds_engine_record_csv(d.eng, "/dev/full", 0.01));
+        P(DS_OK, ds_engine_start, d.eng, ENG, ds_engine_start(d.eng, 1200.0));
+        advance(angle, DS_ERR_IO, d.eng, 0.2, 2000.0);
+        P(DS_ERR_IO, ds_engine_record_csv, d.eng, ENG, ds_engine_record_csv(d.eng, NULL, 1.0));
+        ddc60_close(&d);
+    }
     /* a load the engine cannot carry: it stalls */
     if (open_engine(&d, DDC60_PRESCRIBED, DDC60_LOAD_INERTIA) == DS_OK) {
         ds_drivetrain_set_load_torque(d.dt, 1e5);

@@ -224,7 +224,8 @@ DS_API int ds_engine_interrupt(ds_engine *eng);
  *         ::DS_ERR_CALLBACK (a sampler, observer, load or fuel callback
  *         asked to stop, or a load or fuel callback gave a non-finite
  *         value), ::DS_ERR_STALL, ::DS_ERR_OVERSPEED,
- *         ::DS_ERR_SURGE, ::DS_ERR_INTERRUPTED. */
+ *         ::DS_ERR_SURGE, ::DS_ERR_INTERRUPTED, ::DS_ERR_IO (the CSV
+ *         recorder could not write). */
 DS_API int ds_engine_advance_time(ds_engine *eng, double dt);
 
 /** Advance by @p deg [deg] (1e-6..1e9) of reference crank angle.
@@ -318,15 +319,19 @@ DS_API int ds_engine_set_sampler(ds_engine *eng, ds_engine_sample_fn fn, double 
  * Write samples to a CSV file every @p interval_deg of reference crank
  * angle: columns time_s, crank_deg, speed_rpm, torque_Nm (brake),
  * load_torque_Nm, fuel_mg, p1_bar ... pN_bar.  The file is created (or
- * truncated) with its header row at once, plus a row of the current state
- * if started; a previous file is closed.  Independent of the sampler.  The
- * file is written only on this request.
+ * truncated) with its header row, plus a row of the current state if
+ * started; a previous file is closed.  Independent of the sampler.  Rows
+ * come from the integrator's interpolant (no extra evaluation), numbers are
+ * formatted by the library (a '.' decimal point whatever the locale), and
+ * writes are buffered and checked: a failed write ends the advance call
+ * with ::DS_ERR_IO, and closing reports one too.
  * @param eng           the engine.
  * @param path          the file; NULL closes the file.
  * @param interval_deg  sampling interval [deg] (0.01..90; ignored when @p path
  *                      is NULL).
- * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID (range, or the file
- *         cannot be opened).
+ * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID (range, or the file
+ *         cannot be opened), ::DS_ERR_NOMEM or ::DS_ERR_IO (writing or
+ *         closing the previous file failed).
  */
 DS_API int ds_engine_record_csv(ds_engine *eng, const char *path, double interval_deg);
 

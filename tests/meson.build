@@ -55,6 +55,9 @@ benchmark('engine', bench_engine, timeout: 600)
 bench_transients = executable('bench_transients', 'bench/bench_transients.c',
                               dependencies: [dieselsim_dep, m_dep])
 benchmark('transients', bench_transients, timeout: 3600)
+bench_realtime = executable('bench_realtime', 'bench/bench_realtime.c',
+                            dependencies: [dieselsim_dep, m_dep])
+benchmark('realtime', bench_realtime, timeout: 600)
 
 subdir('abi')
 subdir('install')

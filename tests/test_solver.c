@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "dieselsim/dieselsim.h"
 #include "testing.h"
@@ -173,6 +174,70 @@ START_TEST(peak_pressure_is_found_between_step_ends)
 }
 END_TEST
 
+/* The real-time mode: fixed 0.5 deg steps, 1 ms calls at rated speed.  The
+ * evaluations per call stay within the bound of its steps (12.6 deg / 0.5
+ * deg, six evaluations each with rkck, plus the restart and the steps cut
+ * by events and the time target), two runs are identical, and the cycle
+ * brake torque is within 1e-4 of the adaptive run's. */
+static void realtime_run(double fixed_deg, double *evals_max, double *brake, double *speed)
+{
+    ddc60 d;
+    ck_assert_int_eq(ddc60_open(&d, DDC60_PRESCRIBED, 1e4), DS_OK);
+    ds_run_options ro;
+    ds_run_options_init(&ro, sizeof ro);
+    ro.fixed_step_deg = fixed_deg;
+    ck_assert_int_eq(ds_engine_set_run_options(d.eng, &ro), DS_OK);
+    ds_engine_set_fuel(d.eng, DDC60_FULL_LOAD_FUEL_MG * 1e-6);
+    ds_drivetrain_set_load_torque(d.dt, 1600.0);
+    ck_assert_int_eq(ds_engine_start(d.eng, DDC60_RATED_RPM), DS_OK);
+    double before = 0;
+    *evals_max = 0;
+    for (int k = 0; k < 300; k++) {
+        ck_assert_int_eq(ds_engine_advance_time(d.eng, 1e-3), DS_OK);
+        double e;
+        ds_engine_solver_stat(d.eng, DS_STAT_RHS_EVALS, &e);
+        if (k > 0)
+            *evals_max = fmax(*evals_max, e - before);
+        before = e;
+    }
+    ds_engine_cycle_value(d.eng, DS_EC_BRAKE_TORQUE, brake);
+    ds_engine_value(d.eng, DS_EV_SPEED, speed);
+    ddc60_close(&d);
+}
+
+START_TEST(the_real_time_mode_has_a_bounded_cost)
+{
+    double e1, b1, s1, e2, b2, s2, ea, ba, sa;
+    realtime_run(0.5, &e1, &b1, &s1);
+    realtime_run(0.5, &e2, &b2, &s2);
+    realtime_run(0.0, &ea, &ba, &sa);
+    /* 12.6 deg in 0.5 deg steps: at most 26 steps, 2 aimed at the time
+     * target, 6 cylinders' events (at most 2 each in 12.6 deg, each
+     * cutting one step and restarting: 7 evaluations) and an ignition
+     * landing (6) */
+    const double bound = 6.0 * (26 + 2) + 1 + 12 * 7 + 6;
+    ck_assert_msg(e1 <= bound, "%g evaluations in one call, bound %g", e1, bound);
+    ck_assert_msg(b1 == b2 && s1 == s2 && e1 == e2, "not deterministic");
+    ck_assert_msg(fabs(b1 / ba - 1) < 1e-4, "brake torque %g vs adaptive %g", b1, ba);
+    fprintf(stderr,
+            "real-time mode 0.5 deg: at most %.0f evaluations per 1 ms call (bound "
+            "%.0f), brake torque %+.2e from the adaptive run\n",
+            e1, bound, b1 / ba - 1);
+    /* options: a one-step stepper and a valid step */
+    ddc60 d;
+    ck_assert_int_eq(ddc60_open(&d, DDC60_PRESCRIBED, 1e4), DS_OK);
+    ds_run_options ro;
+    ds_run_options_init(&ro, sizeof ro);
+    ro.fixed_step_deg = -1.0;
+    ck_assert_int_eq(ds_engine_set_run_options(d.eng, &ro), DS_ERR_INVALID);
+    ro.fixed_step_deg = 1.0;
+    ro.stepper = "msbdf";
+    ck_assert_int_eq(ds_engine_set_run_options(d.eng, &ro), DS_ERR_INVALID);
+    ck_assert_ptr_nonnull(strstr(ds_engine_last_error(d.eng), "one-step"));
+    ddc60_close(&d);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("solver");
@@ -184,6 +249,7 @@ int main(void)
     const testing_case cases[] = {
         {"event_order", ignitions_and_time_targets_in_one_step_are_handled_in_order},
         {"interpolated_peak", peak_pressure_is_found_between_step_ends},
+        {"real_time_mode", the_real_time_mode_has_a_bounded_cost},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         TCase *t = tcase_create(cases[i].name);

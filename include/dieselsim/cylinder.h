@@ -187,6 +187,12 @@ typedef struct ds_run_options {
     int max_cycles;      /**< cycle limit for periodic runs (1..100000; 60) */
     double periodic_tol; /**< relative change between cycles that ends a periodic run
                               (0..1; 1e-4) */
+    /* since 0.2 */
+    double fixed_step_deg; /**< 0 (default): adaptive steps under rel_tol/abs_tol.  > 0: the
+                                real-time mode: steps of this crank angle [deg] (0.01..30)
+                                with no error control and no iteration that depends on the
+                                state (docs/performance.md gives the accuracy per step);
+                                needs a Runge-Kutta stepper (not msadams or msbdf) */
 } ds_run_options;
 
 /** Fill @p opts with the defaults and set its size.

@@ -60,6 +60,9 @@ typedef struct ds_signals {
      * when trig_valid is 1; ds_system_rhs sets them). */
     int trig_valid;
     double sin_theta, cos_theta;
+    /* In handle_event(): the component whose state event the solver
+     * located at this state (its self pointer), or NULL. */
+    const void *fired;
 } ds_signals;
 
 /* Return codes of derivatives(): 0 ok; DS_RHS_RETRY asks the solver for a

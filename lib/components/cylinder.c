@@ -625,7 +625,7 @@ static int op_handle_event(void *self, const ds_signals *s, double *y)
     if (at_event(c, local, EV_BDC2))
         q->w_bdc2 = y[DS_CY_WORK];
     /* Ignition, located by the solver where the delay integral reaches 1. */
-    if (q->injected && !q->ignited && y[DS_CY_IGNITION] >= 1.0 - 1e-8) {
+    if (q->injected && !q->ignited && (s->fired == c || y[DS_CY_IGNITION] >= 1.0 - 1e-8)) {
         q->ignited = 1;
         q->soc = local;
         q->tau = s->time - q->t_soi;

@@ -752,7 +752,7 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
         return ds_fail(&e->err, DS_ERR_NOMEM, "out of memory for the engine state");
     }
     ds_integrator_settings set = {e->ro.stepper, e->ro.rel_tol, e->ro.abs_tol,
-                                  e->ro.max_step_deg * DEG};
+                                  e->ro.max_step_deg * DEG, e->ro.fixed_step_deg * DEG};
     rc = ds_integrator_new(&e->in, &e->sys, &set, &e->err);
     if (rc == DS_OK)
         rc = ds_integrator_start(e->in, 0.0, &e->err);

@@ -39,8 +39,9 @@ struct ds_integrator {
      * dense output's; the multistep methods go through gsl's evolve. */
     int own_loop;
     double theta;
-    double h;        /* current step-size guess [rad] */
-    double max_step; /* [rad] */
+    double h;          /* current step-size guess [rad] */
+    double max_step;   /* [rad] */
+    double fixed_step; /* [rad]; 0: adaptive (the real-time mode otherwise) */
     double *y;
     double *y_save;
     double *y_try;  /* trial state of the own loop */
@@ -172,7 +173,10 @@ int ds_integrator_new(ds_integrator **out, ds_system *sys, const ds_integrator_s
     in->sys = sys;
     in->type = type;
     in->max_step = set->max_step;
-    in->h = set->max_step * 0.1;
+    in->fixed_step = set->fixed_step;
+    in->h = set->fixed_step > 0 ? set->fixed_step : set->max_step * 0.1;
+    if (set->fixed_step > 0)
+        in->max_step = set->fixed_step;
     in->y = calloc(n, sizeof *in->y);
     in->y_save = calloc(n, sizeof *in->y);
     in->g_prev = calloc((size_t)sys->count + 1, sizeof *in->g_prev);
@@ -303,10 +307,13 @@ static void state_events(ds_integrator *in, double theta, const double *y, doubl
     }
 }
 
-static int handle_events(ds_integrator *in, ds_error *err)
+/* Discrete changes at the current state; @p fired is the entry whose state
+ * event was located here (-1: a fixed event). */
+static int handle_events(ds_integrator *in, int fired, ds_error *err)
 {
     ds_signals s;
     ds_system_signals(in->sys, in->theta, in->y, &s);
+    s.fired = fired >= 0 ? in->sys->entries[fired].self : NULL;
     for (int i = 0; i < in->sys->count; i++) {
         ds_system_entry *e = &in->sys->entries[i];
         int rc =
@@ -381,6 +388,20 @@ static int own_step(ds_integrator *in, double theta1, ds_error *err)
         if (rc != DS_OK)
             return rc;
         in->dy_a_valid = 1;
+    }
+    if (in->fixed_step > 0) { /* real-time mode: one attempt, no error control */
+        const double h = fmin(in->fixed_step, theta1 - in->theta);
+        memcpy(in->y_try, in->y, bytes);
+        int st = gsl_odeiv2_step_apply(in->driver->s, in->theta, h, in->y_try, in->yerr,
+                                       in->dy_a, in->dy_b, &in->gsys);
+        if (st != GSL_SUCCESS)
+            return map_gsl(in, st, err);
+        memcpy(in->y_a, in->y, bytes);
+        in->theta_a = in->theta;
+        swap(&in->y, &in->y_try);
+        in->theta = h >= theta1 - in->theta ? theta1 : in->theta + h;
+        in->dy_b_valid = 1;
+        return DS_OK;
     }
     const double guess = fmin(in->h, in->max_step);
     double h = guess;
@@ -517,7 +538,7 @@ int ds_integrator_start(ds_integrator *in, double theta0, ds_error *err)
         if (rc != DS_OK)
             return component_fail(in, i, rc, err);
     }
-    return handle_events(in, err);
+    return handle_events(in, -1, err);
 }
 
 /* Root of f(u) rising through 0 on u in [0, 1] (f(0) < 0 <= f(1)) by
@@ -617,7 +638,9 @@ static int locate_event(ds_integrator *in, int i, double u, ds_error *err)
     double tm = lo + u * (hi - lo);
     save_origin(in);
     int side = 0;
-    for (int it = 0; it < 40; it++) {
+    /* the real-time mode lands once, on the interpolant's root */
+    const int iterations = in->fixed_step > 0 ? 1 : 40;
+    for (int it = 0; it < iterations; it++) {
         int rc = redo_to(in, tm, err);
         if (rc != DS_OK)
             return rc;
@@ -720,6 +743,7 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
     int rc = DS_OK;
     const double eps = 1e-12;
     int time_reached = 0;
+    int aims = 0; /* steps aimed at the time target */
     const long step_limit = in->steps + DS_INTEGRATOR_MAX_STEPS;
     /* Time targets closer than this are landed on by setting the time
      * state [s]: far below the integration error of the time. */
@@ -758,11 +782,15 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
             /* Aim the step at the angle where the time target falls, when
              * it is within reach. */
             double end = fmin(target, in->theta + in->max_step);
+            int aimed = 0;
             if (isfinite(t_end)) {
                 double at = time_target_angle(in, t_end);
-                if (at < in->theta + fmin(in->h, in->max_step) && at < end)
+                if (at < in->theta + fmin(in->h, in->max_step) && at < end) {
                     end = fmax(at, in->theta + 1e-12);
+                    aimed = 1;
+                }
             }
+            aims += aimed;
             rc = step_to(in, end, err);
             if (rc != DS_OK)
                 break;
@@ -780,8 +808,11 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
                         fired = i;
                     }
                 }
-            if (isfinite(t_end) && in->y[0] >= t_end - t_snap) {
-                double u = in->y[0] <= t_end + t_snap
+            /* The real-time mode takes at most two aimed steps: the second
+             * lands within its prediction's error (far below 1e-10 s). */
+            const int last_aim = in->fixed_step > 0 && aims >= 2;
+            if (isfinite(t_end) && (in->y[0] >= t_end - t_snap || last_aim)) {
+                double u = in->y[0] <= t_end + t_snap || !(in->y_a[0] < t_end)
                                ? 1.0
                                : unit_root(in, time_on_step, &t_end, in->y_a[0] - t_end,
                                            in->y[0] - t_end);
@@ -809,7 +840,7 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
             if (rc != DS_OK)
                 break;
             if (fired >= 0) {
-                rc = handle_events(in, err);
+                rc = handle_events(in, fired, err);
                 continue;
             }
             state_events(in, in->theta, in->y, in->g_prev);
@@ -820,7 +851,7 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
             promote_end_derivative(in);
         }
         if (rc == DS_OK && !time_reached && in->theta >= target - eps)
-            rc = handle_events(in, err);
+            rc = handle_events(in, -1, err);
     }
     return rc;
 }

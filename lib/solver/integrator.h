@@ -14,8 +14,9 @@ typedef struct ds_integrator ds_integrator;
 typedef struct ds_integrator_settings {
     const char *stepper; /* GSL name, see ds_integrator_stepper_known() */
     double rel_tol;
-    double abs_tol;  /* relative to each state's scale */
-    double max_step; /* [rad] */
+    double abs_tol;    /* relative to each state's scale */
+    double max_step;   /* [rad] */
+    double fixed_step; /* [rad]; 0: adaptive */
 } ds_integrator_settings;
 
 /* Validates public run options (dieselsim/cylinder.h) of any supported

@@ -61,8 +61,17 @@ int ds_run_options_check(ds_error *e, const ds_run_options *in, ds_run_options *
                        o->max_cycles);
     if (!ds_in_range(o->periodic_tol, 0.0, 1.0))
         return ds_fail(e, DS_ERR_INVALID, "periodic_tol = %g is outside 0..1", o->periodic_tol);
+    if (!(o->fixed_step_deg == 0.0 || ds_in_range(o->fixed_step_deg, 0.01, 30.0)))
+        return ds_fail(e, DS_ERR_INVALID, "fixed_step_deg = %g is neither 0 nor in 0.01..30",
+                       o->fixed_step_deg);
+    if (o->fixed_step_deg > 0 &&
+        (strcmp(o->stepper, "msadams") == 0 || strcmp(o->stepper, "msbdf") == 0))
+        return ds_fail(e, DS_ERR_INVALID,
+                       "fixed_step_deg needs a one-step (Runge-Kutta) stepper, not %s",
+                       o->stepper);
     *set = (ds_integrator_settings){o->stepper, o->rel_tol, o->abs_tol,
-                                    o->max_step_deg * M_PI / 180.0};
+                                    o->max_step_deg * M_PI / 180.0,
+                                    o->fixed_step_deg * M_PI / 180.0};
     return DS_OK;
 }
 

@@ -89,6 +89,7 @@ void ds_system_signals(const ds_system *sys, double theta, const double *y, ds_s
     s->range = NULL;
     s->step = NULL;
     s->trig_valid = 0;
+    s->fired = NULL;
 }
 
 int ds_system_rhs(ds_system *sys, double theta, const double *y, double *dy)

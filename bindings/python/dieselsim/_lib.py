@@ -86,6 +86,7 @@ class RunOptionsStruct(ctypes.Structure):
     _fields_ = [
         ("size", c_size_t), ("stepper", c_char_p), ("rel_tol", _d), ("abs_tol", _d),
         ("max_step_deg", _d), ("max_cycles", c_int), ("periodic_tol", _d),
+        ("fixed_step_deg", _d),  # since 0.2: the real-time mode
     ]
 
 

@@ -262,7 +262,8 @@ class Manifold(_Handle):
 class RunOptions:
     """ds_run_options as a Python object, filled with the library's
     defaults (ds_run_options_init) and changed by keyword or attribute."""
-    _names = ("stepper", "rel_tol", "abs_tol", "max_step_deg", "max_cycles", "periodic_tol")
+    _names = ("stepper", "rel_tol", "abs_tol", "max_step_deg", "max_cycles", "periodic_tol",
+              "fixed_step_deg")
 
     def __init__(self, **fields):
         s = RunOptionsStruct()
@@ -273,6 +274,7 @@ class RunOptions:
         self.max_step_deg = s.max_step_deg
         self.max_cycles = s.max_cycles
         self.periodic_tol = s.periodic_tol
+        self.fixed_step_deg = s.fixed_step_deg  # 0: adaptive; > 0: the real-time mode [deg]
         for name, value in fields.items():
             if name not in self._names:
                 raise TypeError("RunOptions has no field %r" % name)
@@ -290,6 +292,7 @@ class RunOptions:
         s.max_step_deg = _real(self.max_step_deg, "max_step_deg")
         s.max_cycles = _int(self.max_cycles, "max_cycles")
         s.periodic_tol = _real(self.periodic_tol, "periodic_tol")
+        s.fixed_step_deg = _real(self.fixed_step_deg, "fixed_step_deg")
         return s
 
     def __repr__(self):

@@ -489,14 +489,18 @@ static void op_cylinder_set(world *w, reader *r)
     case 0:
         after_cylinder(c, ds_cylinder_set_fuel(c, dbl(r, 1.5e-4)), "ds_cylinder_set_fuel");
         break;
-    case 1:
-        after_cylinder(c, ds_cylinder_set_port_enabled(c, ival(r, 0), ival(r, 1)),
+    case 1: { /* arguments read in order (C leaves the order of evaluation open) */
+        const int port = ival(r, 0), enabled = ival(r, 1);
+        after_cylinder(c, ds_cylinder_set_port_enabled(c, port, enabled),
                        "ds_cylinder_set_port_enabled");
         break;
-    case 2:
-        after_cylinder(c, ds_cylinder_connect(c, ival(r, 0), pick_manifold(w, r)),
-                       "ds_cylinder_connect");
+    }
+    case 2: {
+        const int port = ival(r, 0);
+        ds_manifold *m = pick_manifold(w, r);
+        after_cylinder(c, ds_cylinder_connect(c, port, m), "ds_cylinder_connect");
         break;
+    }
     case 3: {
         double ld[16], cf[16];
         for (int k = 0; k < 16; k++) {
@@ -557,10 +561,12 @@ static void op_turbo(world *w, reader *r)
     ds_turbocharger *tc = w->tc;
     double v;
     switch (k) {
-    case 1:
-        after_turbo(tc, ds_turbocharger_connect(tc, ival(r, 0), pick_manifold(w, r)),
-                    "ds_turbocharger_connect");
+    case 1: {
+        const int port = ival(r, 0);
+        ds_manifold *m = pick_manifold(w, r);
+        after_turbo(tc, ds_turbocharger_connect(tc, port, m), "ds_turbocharger_connect");
         break;
+    }
     case 2: { /* a map from the next bytes of the input */
         char text[257];
         const size_t len = u8(r);
@@ -644,10 +650,12 @@ static void op_wastegate(world *w, reader *r)
     }
     ds_wastegate *wg = w->wg;
     switch (k) {
-    case 1:
-        after_wastegate(wg, ds_wastegate_connect(wg, ival(r, 0), pick_manifold(w, r)),
-                        "ds_wastegate_connect");
+    case 1: {
+        const int port = ival(r, 0);
+        ds_manifold *m = pick_manifold(w, r);
+        after_wastegate(wg, ds_wastegate_connect(wg, port, m), "ds_wastegate_connect");
         break;
+    }
     case 2: {
         ds_manifold *sense = u8(r) % 5 == 0 ? NULL : pick_manifold(w, r);
         const double p = dbl(r, 2.5e5), span = dbl(r, 5e4);

@@ -3,7 +3,8 @@
 # -fsanitize=fuzzer) in FUZZ_BUILD_DIR (default build-fuzz) and runs each,
 # from its corpus and regression inputs, for a number of executions
 # (libFuzzer's -runs=N; the default, and what .ci/run does, with N =
-# RUNS_PER_HARNESS or 1,000,000) or for a time (-max_total_time):
+# RUNS_PER_HARNESS or 1,000,000, capped at MAX_SECONDS_PER_HARNESS or 1800 s)
+# or for a time (-max_total_time):
 #   bash tests/fuzz/run-libfuzzer.sh [--runs N]     N executions per harness
 #   bash tests/fuzz/run-libfuzzer.sh --seconds S    S seconds per harness
 #   bash tests/fuzz/run-libfuzzer.sh S              the same (older form)
@@ -65,7 +66,9 @@ done
 meson compile -C "$dir" "${targets[@]}"
 export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 if [ $mode = runs ]; then
-    limit=(-runs="$amount")
+    # A safety cap in time (MAX_SECONDS_PER_HARNESS, default 1800) so that a
+    # slow machine cannot overrun CI's time; the executions done are printed.
+    limit=(-runs="$amount" -max_total_time="${MAX_SECONDS_PER_HARNESS:-1800}")
 else
     limit=(-max_total_time="$amount")
 fi

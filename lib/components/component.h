@@ -31,16 +31,24 @@ typedef struct ds_step {
     const double *y_a, *dy_a, *y_b, *dy_b;
 } ds_step;
 
-/* The interpolated slice (n states) at theta in [theta_a, theta_b]. */
-static inline void ds_step_state(const ds_step *st, int n, double theta, double *out)
+/* Cubic Hermite interpolation of n values between (y_a, dy_a) at theta_a
+ * and (y_b, dy_b) at theta_b, at theta. */
+static inline void ds_hermite(double theta_a, double theta_b, const double *y_a,
+                              const double *dy_a, const double *y_b, const double *dy_b, int n,
+                              double theta, double *out)
 {
-    const double h = st->theta_b - st->theta_a;
-    const double u = h > 0 ? (theta - st->theta_a) / h : 1.0;
+    const double h = theta_b - theta_a;
+    const double u = h > 0 ? (theta - theta_a) / h : 1.0;
     const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
     const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
     for (int i = 0; i < n; i++)
-        out[i] =
-            h00 * st->y_a[i] + h10 * h * st->dy_a[i] + h01 * st->y_b[i] + h11 * h * st->dy_b[i];
+        out[i] = h00 * y_a[i] + h10 * h * dy_a[i] + h01 * y_b[i] + h11 * h * dy_b[i];
+}
+
+/* The interpolated slice (n states) at theta in [theta_a, theta_b]. */
+static inline void ds_step_state(const ds_step *st, int n, double theta, double *out)
+{
+    ds_hermite(st->theta_a, st->theta_b, st->y_a, st->dy_a, st->y_b, st->dy_b, n, theta, out);
 }
 
 /* Signals shared by all components during one derivative evaluation. */

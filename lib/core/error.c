@@ -162,24 +162,28 @@ static void record(ds_error *e, int status)
     }
 }
 
+static int vfail(ds_error *e, int status, const char *fmt, va_list ap)
+{
+    ds_vformat(e->message, sizeof e->message, fmt, ap);
+    record(e, status);
+    return status;
+}
+
 int ds_fail(ds_error *e, int status, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    ds_vformat(e->message, sizeof e->message, fmt, ap);
+    vfail(e, status, fmt, ap);
     va_end(ap);
-    record(e, status);
     return status;
 }
 
 int ds_fail_query(const ds_error *ce, int status, const char *fmt, ...)
 {
-    ds_error *e = (ds_error *)(uintptr_t)ce;
     va_list ap;
     va_start(ap, fmt);
-    ds_vformat(e->message, sizeof e->message, fmt, ap);
+    vfail((ds_error *)(uintptr_t)ce, status, fmt, ap);
     va_end(ap);
-    record(e, status);
     return status;
 }
 

@@ -65,22 +65,7 @@ void ds_extremum_offer_max(ds_extremum *e, double x, double y)
 
 void ds_extremum_push(ds_extremum *e, double x, double y)
 {
-    for (int i = 0; i < 2; i++) {
-        e->x[i] = e->x[i + 1];
-        e->y[i] = e->y[i + 1];
-    }
-    e->x[2] = x;
-    e->y[2] = y;
-    if (e->n < 3)
-        e->n++;
-    if (y > e->max) {
-        e->max = y;
-        e->at_max = x;
-    }
-    if (y < e->min) {
-        e->min = y;
-        e->at_min = x;
-    }
+    ds_extremum_push_plain(e, x, y);
     double xv, yv;
     if (e->n == 3 && vertex(e, 1.0, &xv, &yv) && yv > e->max) {
         e->max = yv;

@@ -497,13 +497,9 @@ static void promote_end_derivative(ds_integrator *in)
 static void dense(const ds_integrator *in, double theta, double *y, double *dy)
 {
     const int n = in->sys->n;
+    ds_hermite(in->theta_a, in->theta, in->y_a, in->dy_a, in->y, in->dy_b, n, theta, y);
     const double h = in->theta - in->theta_a;
     const double u = h > 0 ? (theta - in->theta_a) / h : 1.0;
-    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
-    const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-    for (int i = 0; i < n; i++)
-        y[i] =
-            h00 * in->y_a[i] + h10 * h * in->dy_a[i] + h01 * in->y[i] + h11 * h * in->dy_b[i];
     if (dy == NULL)
         return;
     /* d/dtheta of the basis */

@@ -272,11 +272,21 @@ END_TEST
 
 /* A compressor pushing into a closed intake (all intake valves shut) surges:
  * reported, and ending the run when a limit is set, never NaN. */
+static void count_surge_messages(int level, const char *message, void *user)
+{
+    (void)level;
+    if (strstr(message, "surge line") != NULL)
+        ++*(int *)user;
+}
+
 START_TEST(surge_is_reported_and_can_end_the_run)
 {
     for (int limit = 0; limit < 2; limit++) {
         ddc60 d;
         open_engine(&d, DDC60_TURBO, 500.0);
+        int surge_messages = 0;
+        ds_context_set_log_handler(d.ctx, count_surge_messages, DS_LOG_WARNING,
+                                   &surge_messages);
         ds_wastegate_set_opening(d.wg, 0.0);
         ds_engine_set_fuel(d.eng, DDC60_FULL_LOAD_FUEL_MG * 1e-6);
         ds_drivetrain_set_load_torque(d.dt, 1600.0);
@@ -315,6 +325,9 @@ START_TEST(surge_is_reported_and_can_end_the_run)
         }
         double pr = tv(d.tc, DS_TV_PRESSURE_RATIO), mc = tv(d.tc, DS_TV_COMPRESSOR_FLOW);
         ck_assert_msg(isfinite(pr) && isfinite(mc) && mc >= 0, "pr %g, flow %g", pr, mc);
+        /* the clamp at the surge line reached the log, rate-limited */
+        ck_assert_msg(surge_messages >= 1 && surge_messages <= 40, "%d surge messages",
+                      surge_messages);
         ddc60_close(&d);
     }
 }

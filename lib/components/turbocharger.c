@@ -36,6 +36,8 @@ struct ds_turbocharger {
     ds_error err;
     ds_run_lock lock; /* held while part of a started engine */
     ds_clamp clamp;   /* shaft speed below MIN_OMEGA, evaluated at the floor */
+    ds_clamp surge;   /* accepted steps with the flow held at the surge line */
+    ds_clamp choke;   /* accepted steps with the flow held at the choke line */
     ds_turbocharger_options opts;
     ds_turbine turbine;
     ds_compressor_map *map;
@@ -371,6 +373,8 @@ static int op_initial_state(void *self, const ds_signals *s, double *y)
     tc->mass_c = tc->mass_t = tc->surge_time = 0.0;
     memset(&tc->out, 0, sizeof tc->out);
     ds_clamp_reset(&tc->clamp);
+    ds_clamp_reset(&tc->surge);
+    ds_clamp_reset(&tc->choke);
     return DS_OK;
 }
 
@@ -415,6 +419,20 @@ static int op_accept_step(void *self, const ds_signals *s, const double *y)
         ds_clamp_report(tc->ctx, &tc->clamp, "turbocharger",
                         "shaft speed below the map's floor, evaluated at the floor:",
                         MIN_OMEGA * RPM, "rpm");
+    if (tc->out.surge) {
+        ds_clamp_hit(&tc->surge, tc->out.pr, 0.0);
+        ds_clamp_report(tc->ctx, &tc->surge, "turbocharger",
+                        "compressor beyond its surge line, the flow held at the line; pressure "
+                        "ratio up to",
+                        NAN, "");
+    }
+    if (tc->out.choke) {
+        ds_clamp_hit(&tc->choke, tc->out.pr, 1e30); /* worst: the lowest ratio */
+        ds_clamp_report(tc->ctx, &tc->choke, "turbocharger",
+                        "compressor at its choke line, the flow held at the line; pressure "
+                        "ratio down to",
+                        NAN, "");
+    }
     if (tc->out.surge && tc->surge_time >= tc->surge_limit)
         return ds_fail(&tc->err, DS_ERR_SURGE,
                        "turbocharger compressor in surge for %.4f s (limit %.4f s) at t = "

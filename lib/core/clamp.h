@@ -33,7 +33,7 @@ static inline void ds_clamp_reset(ds_clamp *c)
 
 /* Logs "<who>: <what> <worst> <unit> held at <limit> <unit> (<count> times
  * since the start)" at DS_LOG_WARNING when the count has at least doubled
- * since the last message. */
+ * since the last message (limit NAN: without "held at ..."). */
 struct ds_context;
 void ds_clamp_report(struct ds_context *ctx, ds_clamp *c, const char *who, const char *what,
                      double limit, const char *unit);

@@ -607,6 +607,8 @@ static int redo_to(ds_integrator *in, double theta1, ds_error *err)
     in->theta = in->theta_o;
     memcpy(in->y, in->y_o, bytes);
     memcpy(in->dy_a, in->dy_o, bytes);
+    if (!in->own_loop) /* a multistep method's history belongs to the undone step */
+        reset(in);
     in->dy_b_valid = 0;
     in->dy_a_valid = 1;
     const double h_keep = in->h;

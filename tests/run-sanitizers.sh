@@ -19,7 +19,8 @@
 #     instrumented library with the runtimes preloaded and leak checks off
 #     (python itself is not instrumented and does not free everything at exit).
 #  3. ThreadSanitizer (TSAN_BUILD_DIR, default build-tsan) over the thread,
-#     determinism and restore tests (tests/test_snapshot.c).
+#     determinism and restore tests (tests/test_snapshot.c) and the interrupt
+#     from a second thread (tests/test_run_state.c).
 #  4. valgrind memcheck (meson test --setup=valgrind, tests/meson.build) over
 #     the physics, api and cylinder suites of the normal build directory
 #     (BUILD_DIR, default build): the engine, air-path and example suites are
@@ -78,13 +79,14 @@ if [ ! -d "$tsan" ]; then
 fi
 start=$SECONDS
 rc=0
-meson compile -C "$tsan" test_snapshot || rc=$?
+meson compile -C "$tsan" test_snapshot test_run_state || rc=$?
 if [ $rc -eq 0 ]; then
     (unset ASAN_OPTIONS UBSAN_OPTIONS
-     TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 CK_VERBOSITY=normal \
-         "$tsan/tests/test_snapshot") || rc=$?
+     export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 CK_VERBOSITY=normal
+     "$tsan/tests/test_snapshot" &&
+         CK_RUN_CASE=interrupt "$tsan/tests/test_run_state") || rc=$?
 fi
-summary+=("tsan: test_snapshot (threads, determinism, restore), rc $rc, $((SECONDS - start)) s")
+summary+=("tsan: test_snapshot (threads, determinism, restore), test_run_state (interrupt from a second thread), rc $rc, $((SECONDS - start)) s")
 [ $rc -eq 0 ] || status=1
 
 # ---- 4. valgrind memcheck --------------------------------------------------------

@@ -102,7 +102,13 @@ typedef enum ds_log_level {
 } ds_log_level;
 
 /** Log callback: the library's only way to tell the host something
- * unasked.  @p message is valid during the call only. */
+ * unasked.  @p message is valid during the call only.  At ::DS_LOG_WARNING
+ * the library reports every clamp a model applies instead of failing (gas
+ * properties held at their temperature or composition range, the
+ * turbocharger shaft floor, the compressor held at its surge or choke line,
+ * a fuel callback's command outside 0..1e-3 kg), with the component, the
+ * farthest value and the count, at the 1st, 2nd, 4th, 8th ... occurrence
+ * of each, so a long run cannot flood the host. */
 typedef void (*ds_log_fn)(int level, const char *message, void *user_data);
 
 /**

@@ -407,18 +407,8 @@ int ds_engine_set_overspeed(ds_engine *e, double rpm)
 static int compute_outputs(ds_engine *e, double theta, const double *y)
 {
     int rc = ds_system_rhs(&e->sys, theta, y, e->dy_scratch);
-    for (int i = 0; rc == 0 && i < e->sys.n; i++)
-        if (!isfinite(e->dy_scratch[i])) {
-            /* as the integrator reports it: which component's state */
-            e->sys.fail_entry = -1;
-            for (int k = 0; k < e->sys.count; k++)
-                if (i >= e->sys.entries[k].offset &&
-                    i < e->sys.entries[k].offset + e->sys.entries[k].size)
-                    e->sys.fail_entry = k;
-            e->sys.range =
-                (ds_range_report){"the derivative of a state", "", e->dy_scratch[i], 0, 0};
-            rc = DS_RHS_FATAL;
-        }
+    if (rc == 0)
+        rc = ds_system_check_finite(&e->sys, e->dy_scratch);
     /* A caller's callback that asked to stop said so in its component. */
     for (int i = 0; rc != 0 && i < e->sys.count; i++) {
         const ds_system_entry *en = &e->sys.entries[i];

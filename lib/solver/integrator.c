@@ -104,16 +104,8 @@ static int gsl_rhs(double t, const double y[], double dydt[], void *params)
         return GSL_EBADFUNC;
     if (rc != 0)
         return rc;
-    for (int i = 0; i < sys->n; i++)
-        if (!isfinite(dydt[i])) {
-            sys->fail_entry = -1; /* state 0 is the time */
-            for (int k = 0; k < sys->count; k++)
-                if (i >= sys->entries[k].offset &&
-                    i < sys->entries[k].offset + sys->entries[k].size)
-                    sys->fail_entry = k;
-            sys->range = (ds_range_report){"the derivative of a state", "", dydt[i], 0, 0};
-            return GSL_EBADFUNC;
-        }
+    if (ds_system_check_finite(sys, dydt) != 0)
+        return GSL_EBADFUNC;
     return GSL_SUCCESS;
 }
 
@@ -537,35 +529,49 @@ int ds_integrator_start(ds_integrator *in, double theta0, ds_error *err)
     return handle_events(in, -1, err);
 }
 
+/* Illinois regula falsi: narrows the bracket [lo, hi] (f(lo) < 0 <= f(hi))
+ * with the trial x, f(x), halving the retained end's value when the same
+ * side moves twice; returns the next trial. */
+typedef struct bracket {
+    double lo, hi, f_lo, f_hi;
+    int side;
+} bracket;
+
+static double illinois(bracket *b, double x, double fx)
+{
+    if (fx < 0) {
+        b->lo = x;
+        b->f_lo = fx;
+        if (b->side == -1)
+            b->f_hi *= 0.5;
+        b->side = -1;
+    } else {
+        b->hi = x;
+        b->f_hi = fx;
+        if (b->side == 1)
+            b->f_lo *= 0.5;
+        b->side = 1;
+    }
+    double next = b->hi - b->f_hi * (b->hi - b->lo) / (b->f_hi - b->f_lo);
+    return next > b->lo && next < b->hi ? next : 0.5 * (b->lo + b->hi);
+}
+
 /* Root of f(u) rising through 0 on u in [0, 1] (f(0) < 0 <= f(1)) by
  * Illinois regula falsi, to |u| 1e-13. */
 typedef double (*unit_fn)(ds_integrator *in, double u, void *ctx);
 static double unit_root(ds_integrator *in, unit_fn f, void *ctx, double f_lo, double f_hi)
 {
-    double lo = 0.0, hi = 1.0;
-    int side = 0;
-    for (int it = 0; it < 100 && hi - lo > 1e-13; it++) {
-        double um = hi - f_hi * (hi - lo) / (f_hi - f_lo);
-        if (!(um > lo && um < hi))
-            um = 0.5 * (lo + hi);
+    bracket b = {0.0, 1.0, f_lo, f_hi, 0};
+    double um = 1.0 - f_hi / (f_hi - f_lo);
+    if (!(um > 0.0 && um < 1.0))
+        um = 0.5;
+    for (int it = 0; it < 100 && b.hi - b.lo > 1e-13; it++) {
         double fm = f(in, um, ctx);
         if (fm == 0.0)
             return um;
-        if (fm < 0) {
-            lo = um;
-            f_lo = fm;
-            if (side == -1)
-                f_hi *= 0.5;
-            side = -1;
-        } else {
-            hi = um;
-            f_hi = fm;
-            if (side == 1)
-                f_lo *= 0.5;
-            side = 1;
-        }
+        um = illinois(&b, um, fm);
     }
-    return hi; /* the first point at or past the root */
+    return b.hi; /* the first point at or past the root */
 }
 
 static double time_on_step(ds_integrator *in, double u, void *ctx)
@@ -631,11 +637,9 @@ static int redo_to(ds_integrator *in, double theta1, ds_error *err)
  * the step (the first from the interpolant's root). */
 static int locate_event(ds_integrator *in, int i, double u, ds_error *err)
 {
-    double lo = in->theta_a, hi = in->theta;
-    double g_lo = in->g_prev[i], g_hi = in->g[i];
-    double tm = lo + u * (hi - lo);
+    bracket b = {in->theta_a, in->theta, in->g_prev[i], in->g[i], 0};
+    double tm = b.lo + u * (b.hi - b.lo);
     save_origin(in);
-    int side = 0;
     /* the real-time mode lands once, on the interpolant's root */
     const int iterations = in->fixed_step > 0 ? 1 : 40;
     for (int it = 0; it < iterations; it++) {
@@ -644,24 +648,9 @@ static int locate_event(ds_integrator *in, int i, double u, ds_error *err)
             return rc;
         state_events(in, in->theta, in->y, in->g);
         double gm = in->g[i];
-        if (fabs(gm) < 1e-9 || hi - lo < 1e-12)
+        if (fabs(gm) < 1e-9 || b.hi - b.lo < 1e-12)
             return DS_OK;
-        if (gm < 0) {
-            lo = tm;
-            g_lo = gm;
-            if (side == -1)
-                g_hi *= 0.5;
-            side = -1;
-        } else {
-            hi = tm;
-            g_hi = gm;
-            if (side == 1)
-                g_lo *= 0.5;
-            side = 1;
-        }
-        tm = hi - g_hi * (hi - lo) / (g_hi - g_lo);
-        if (!(tm > lo && tm < hi))
-            tm = 0.5 * (lo + hi);
+        tm = illinois(&b, tm, gm);
     }
     return DS_OK;
 }

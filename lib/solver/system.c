@@ -80,6 +80,21 @@ void ds_system_describe_failure(const ds_system *sys, char *buf, size_t size)
                   r->unit, r->lo, r->hi, r->unit);
 }
 
+int ds_system_check_finite(ds_system *sys, const double *dy)
+{
+    for (int i = 0; i < sys->n; i++)
+        if (!isfinite(dy[i])) {
+            sys->fail_entry = -1; /* state 0 is the time */
+            for (int k = 0; k < sys->count; k++)
+                if (i >= sys->entries[k].offset &&
+                    i < sys->entries[k].offset + sys->entries[k].size)
+                    sys->fail_entry = k;
+            sys->range = (ds_range_report){"the derivative of a state", "", dy[i], 0, 0};
+            return DS_RHS_FATAL;
+        }
+    return 0;
+}
+
 void ds_system_signals(const ds_system *sys, double theta, const double *y, ds_signals *s)
 {
     s->theta = theta;

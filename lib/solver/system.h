@@ -45,6 +45,11 @@ int ds_system_finalize(ds_system *sys);
 /* Fills the signals for state y at theta (alpha: of the last evaluation). */
 void ds_system_signals(const ds_system *sys, double theta, const double *y, ds_signals *s);
 
+/* 0 if every derivative in dy is finite; otherwise DS_RHS_FATAL with the
+ * failure recorded (which entry's state, the value) for
+ * ds_system_describe_failure. */
+int ds_system_check_finite(ds_system *sys, const double *dy);
+
 /* The derivative function: 0, DS_RHS_RETRY or DS_RHS_FATAL. */
 int ds_system_rhs(ds_system *sys, double theta, const double *y, double *dy);
 

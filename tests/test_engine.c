@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "components/cylinder.h"
+#include "engine/csv_writer.h"
 #include "dieselsim/dieselsim.h"
 #include "testing.h"
 
@@ -482,6 +483,53 @@ START_TEST(every_stepper_agrees_with_reference)
 }
 END_TEST
 
+/* The CSV writer's own number formatting: what printf's %.Nf gives, to the
+ * nearest of the last digit, whatever the magnitude and sign; the
+ * non-finite values and the magnitudes beyond exact integers too. */
+START_TEST(csv_numbers_read_back_to_half_a_last_digit)
+{
+    char mine[64], ref[64];
+    unsigned long x = 12345;
+    int exact = 0, n_kept = 0;
+    for (int k = 0; k < 20000; k++) {
+        x = x * 6364136223846793005ul + 1442695040888963407ul;
+        const double mag = pow(10.0, (double)(x >> 40) / (double)(1ul << 24) * 14.0 - 5.0);
+        const double v = (x & 1 ? -1.0 : 1.0) * mag * (double)(x >> 11) / 9007199254740992.0;
+        const int dec = (int)(x % 10);
+        size_t len = ds_format_fixed(mine, v, dec);
+        mine[len] = '\0';
+        snprintf(ref, sizeof ref, "%.*f", dec, v);
+        if (fabs(v) * pow(10.0, dec) < 9e15) { /* all digits kept: compare with printf */
+            /* printf writes "-0.00" for a small negative value, the writer "0.00" */
+            const char *r =
+                ref[0] == '-' && strspn(ref + 1, "0.") == strlen(ref + 1) ? ref + 1 : ref;
+            exact += strcmp(mine, r) == 0;
+            n_kept++;
+        }
+        const double back = strtod(mine, NULL);
+        ck_assert_msg(fabs(back - v) <= 0.5000001 * pow(10.0, -dec) + fabs(v) * 1e-15,
+                      "%.17g with %d decimals: \"%s\" (printf \"%s\")", v, dec, mine, ref);
+        ck_assert_msg(strchr(mine, '.') != NULL || dec == 0, "\"%s\"", mine);
+    }
+    /* the strings differ from printf's only where the product v * 10^N is a
+     * hair from a half (double rounding) */
+    ck_assert_msg(exact > n_kept * 99 / 100, "%d of %d as printf", exact, n_kept);
+    const struct {
+        double v;
+        int dec;
+        const char *text;
+    } fixed[] = {{0.0, 6, "0.000000"},      {1.5, 0, "2"},
+                 {-2.25, 1, "-2.3"},        {123.456789, 6, "123.456789"},
+                 {1e20, 3, "1.000000e+20"}, {NAN, 6, "nan"},
+                 {INFINITY, 6, "inf"},      {-INFINITY, 2, "-inf"}};
+    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
+        size_t len = ds_format_fixed(mine, fixed[i].v, fixed[i].dec);
+        mine[len] = '\0';
+        ck_assert_str_eq(mine, fixed[i].text);
+    }
+}
+END_TEST
+
 /* ----- bad wiring ---------------------------------------------------------- */
 
 START_TEST(bad_wiring_is_refused)
@@ -605,6 +653,7 @@ int main(void)
         {"inertia", lower_load_inertia_accelerates_faster},
         {"cosim", cosim_steps_end_on_time_and_match_one_long_step},
         {"sampler", sampler_hits_every_degree_without_changing_results},
+        {"csv_numbers", csv_numbers_read_back_to_half_a_last_digit},
         {"bad_wiring", bad_wiring_is_refused},
         {"stall", stall_ends_cleanly},
         {"overspeed", overspeed_ends_cleanly},

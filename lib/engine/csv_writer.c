@@ -31,25 +31,24 @@ size_t ds_format_fixed(char *out, double v, int decimals)
         memcpy(out, v < 0 ? "-inf" : "inf", v < 0 ? 4 : 3);
         return v < 0 ? 4 : 3;
     }
-    if (decimals < 0)
-        decimals = 0;
-    if (decimals > 9)
-        decimals = 9;
     size_t n = 0;
     double a = fabs(v);
-    if (a * pow10_table[decimals] >= 9.0e15) { /* beyond exact integers: no decimals */
-        decimals = 0;
-        if (a >= 1.8e19) { /* outside uint64: mantissa and exponent */
-            int e10 = (int)floor(log10(a));
-            double m = a / pow(10.0, e10);
-            if (v < 0)
-                out[n++] = '-';
-            n += ds_format_fixed(out + n, m, 6);
-            out[n++] = 'e';
-            out[n++] = '+';
-            n += put_uint(out + n, (uint64_t)e10);
-            return n;
-        }
+    /* At most 9 decimals, and only as many as exact integers hold (below
+     * 9e15): a double carries no more digits than that anyway. */
+    int kept = 0;
+    for (int k = 1; k <= 9 && k <= decimals && a * pow10_table[k] < 9.0e15; k++)
+        kept = k;
+    decimals = kept;
+    if (a >= 9.0e15) { /* beyond exact integers: mantissa and exponent */
+        int e10 = (int)floor(log10(a));
+        double m = a / pow(10.0, e10);
+        if (v < 0)
+            out[n++] = '-';
+        n += ds_format_fixed(out + n, m, 6);
+        out[n++] = 'e';
+        out[n++] = '+';
+        n += put_uint(out + n, (uint64_t)e10);
+        return n;
     }
     const uint64_t scale = (uint64_t)pow10_table[decimals];
     const uint64_t r = (uint64_t)llround(a * pow10_table[decimals]);

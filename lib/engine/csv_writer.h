@@ -21,8 +21,9 @@ int ds_csv_open(ds_csv *w, const char *path);
 /* Appends text as is. */
 void ds_csv_text(ds_csv *w, const char *text);
 /* Appends ",", unless at the start of a row, then v with @p decimals
- * (0..9) digits after the point, rounded to nearest; "nan", "inf", "-inf"
- * for non-finite values. */
+ * (0..9) digits after the point (fewer where |v| 10^decimals would pass
+ * 9e15, beyond a double's digits), rounded to nearest; "nan", "inf",
+ * "-inf" for non-finite values. */
 void ds_csv_number(ds_csv *w, double v, int decimals, int first);
 /* Ends the row. */
 void ds_csv_end_row(ds_csv *w);

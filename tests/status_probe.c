@@ -572,6 +572,28 @@ static void probe_drivetrain(void)
     P0(DS_ERR_NULL, ds_drivetrain_set_load_callback,
        ds_drivetrain_set_load_callback(NULL, load_ok, NULL));
 
+    {
+        const double sw[] = {0.0, 300.0}, sq[] = {800.0, 0.0}, bad_q[] = {800.0, 10.0};
+        P(DS_ERR_STATE, ds_drivetrain_set_starter_on, dt, DT,
+          ds_drivetrain_set_starter_on(dt, 1));
+        P(DS_OK, ds_drivetrain_set_starter, dt, DT, ds_drivetrain_set_starter(dt, 2, sw, sq));
+        P0(DS_ERR_NULL, ds_drivetrain_set_starter, ds_drivetrain_set_starter(NULL, 2, sw, sq));
+        P(DS_ERR_NULL, ds_drivetrain_set_starter, dt, DT,
+          ds_drivetrain_set_starter(dt, 2, NULL, sq));
+        P(DS_ERR_INVALID, ds_drivetrain_set_starter, dt, DT,
+          ds_drivetrain_set_starter(dt, 2, sw, bad_q));
+        P(DS_OK, ds_drivetrain_set_starter_on, dt, DT, ds_drivetrain_set_starter_on(dt, 1));
+        P0(DS_ERR_NULL, ds_drivetrain_set_starter_on, ds_drivetrain_set_starter_on(NULL, 1));
+        P(DS_OK, ds_drivetrain_starter_torque, dt, DT,
+          ds_drivetrain_starter_torque(dt, 150.0, &v));
+        P0(DS_ERR_NULL, ds_drivetrain_starter_torque,
+           ds_drivetrain_starter_torque(NULL, 150.0, &v));
+        P(DS_ERR_NULL, ds_drivetrain_starter_torque, dt, DT,
+          ds_drivetrain_starter_torque(dt, 150.0, NULL));
+        P(DS_ERR_INVALID, ds_drivetrain_starter_torque, dt, DT,
+          ds_drivetrain_starter_torque(dt, NAN, &v));
+        P(DS_OK, ds_drivetrain_set_starter_on, dt, DT, ds_drivetrain_set_starter_on(dt, 0));
+    }
     P(DS_OK, ds_drivetrain_load_torque, dt, DT, ds_drivetrain_load_torque(dt, 150.0, 0.1, &v));
     P0(DS_ERR_NULL, ds_drivetrain_load_torque, ds_drivetrain_load_torque(NULL, 150.0, 0.1, &v));
     P(DS_ERR_NULL, ds_drivetrain_load_torque, dt, DT,
@@ -854,7 +876,7 @@ static void probe_engine_build(ds_manifold *pre)
       ds_engine_set_run_options(e, &ro));
     P(DS_OK, ds_engine_set_stall_speed, e, ENG, ds_engine_set_stall_speed(e, 60.0));
     P0(DS_ERR_NULL, ds_engine_set_stall_speed, ds_engine_set_stall_speed(NULL, 60.0));
-    P(DS_ERR_INVALID, ds_engine_set_stall_speed, e, ENG, ds_engine_set_stall_speed(e, 0.0));
+    P(DS_ERR_INVALID, ds_engine_set_stall_speed, e, ENG, ds_engine_set_stall_speed(e, -1.0));
     P(DS_OK, ds_engine_set_overspeed, e, ENG, ds_engine_set_overspeed(e, 5000.0));
     P0(DS_ERR_NULL, ds_engine_set_overspeed, ds_engine_set_overspeed(NULL, 5000.0));
     P(DS_ERR_INVALID, ds_engine_set_overspeed, e, ENG, ds_engine_set_overspeed(e, 50.0));

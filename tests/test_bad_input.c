@@ -297,7 +297,7 @@ START_TEST(engine_steps_are_validated)
     ck_assert_int_eq(ds_engine_add_cylinder(h.eng, h.cyl, 0.0), DS_OK);
     ds_engine_set_drivetrain(h.eng, h.dt);
     ds_engine_set_fuel(h.eng, 100e-6);
-    const double bad_rpm[] = {NAN, INFINITY, -600, 0, 1e9};
+    const double bad_rpm[] = {NAN, INFINITY, -600, -1e-9, 1e9};
     for (size_t k = 0; k < sizeof bad_rpm / sizeof bad_rpm[0]; k++) {
         ck_assert_int_eq(ds_engine_start(h.eng, bad_rpm[k]), DS_ERR_INVALID);
         ck_assert_ptr_nonnull(strstr(ds_engine_last_error(h.eng), "speed_rpm"));

@@ -90,6 +90,7 @@ static int sampler_fn(ds_engine *e, void *user)
 static const double lift[2] = {0.0, 0.3}, cf[2] = {0.0, 0.6};
 static const double curve_rpm[2] = {1000.0, 2100.0}, curve_fuel[2] = {150e-6, 182e-6};
 static const double sched_t[2] = {0.0, 10.0}, sched_q[2] = {400.0, 400.0};
+static const double starter_w[2] = {0.0, 300.0}, starter_q[2] = {900.0, 0.0};
 static const double poly[2] = {0.0, 1.0};
 static const int order6[6] = {1, 5, 3, 6, 2, 4};
 
@@ -204,6 +205,9 @@ ROW(ds_drivetrain_set_load_schedule, 0, msg_dt,
     ds_drivetrain_set_load_schedule(w->d.dt, 2, sched_t, sched_q))
 ROW(ds_drivetrain_set_load_callback, 0, msg_dt,
     ds_drivetrain_set_load_callback(w->d.dt, load_fn, NULL))
+ROW(ds_drivetrain_set_starter, 0, msg_dt,
+    ds_drivetrain_set_starter(w->d.dt, 2, starter_w, starter_q))
+ROW(ds_drivetrain_set_starter_on, 0, msg_dt, ds_drivetrain_set_starter_on(w->d.dt, 0))
 ROW(ds_drivetrain_load_torque, 0, msg_dt,
     ds_drivetrain_load_torque(w->d.dt, 150.0, 0.1, &(double){0}))
 /* engine */
@@ -274,6 +278,8 @@ static const mutator mutators[] = {
     ENTRY(ds_drivetrain_set_load_torque, 0, msg_dt),
     ENTRY(ds_drivetrain_set_load_schedule, 0, msg_dt),
     ENTRY(ds_drivetrain_set_load_callback, 0, msg_dt),
+    ENTRY(ds_drivetrain_set_starter, 0, msg_dt),
+    ENTRY(ds_drivetrain_set_starter_on, 0, msg_dt),
     ENTRY(ds_drivetrain_load_torque, 0, msg_dt),
     ENTRY(ds_engine_set_fuel, 0, msg_engine),
     ENTRY(ds_engine_set_stall_speed, 0, msg_engine),

@@ -10,6 +10,14 @@
  * I_L is given directly (a dynamometer) or derived from a vehicle: the
  * paper's Eq. 5, I_L = (M_v r_t^2 + I_w) / (GR_gb GR_fd GR_tc)^2 with the
  * transfer case factor of its text.  Gear ratios may change during a run.
+ *
+ * Direction: a positive T_L resists turning forward.  The engine can
+ * stand still and turn backward (a shaft rocking back at stop), and
+ * there a positive load resists like friction: it opposes the motion, and
+ * at rest it holds the shaft up to its magnitude (with the engine's
+ * friction) instead of turning it backward; a negative load drives the
+ * crankshaft forward whatever its speed.  A starter motor
+ * (ds_drivetrain_set_starter()) turns the engine from rest.
  */
 #ifndef DIESELSIM_DRIVETRAIN_H
 #define DIESELSIM_DRIVETRAIN_H
@@ -146,6 +154,46 @@ DS_API int ds_drivetrain_set_load_callback(ds_drivetrain *dt, ds_load_fn fn, voi
  */
 DS_API int ds_drivetrain_load_torque(ds_drivetrain *dt, double omega, double time,
                                      double *torque);
+
+/**
+ * The starter motor's torque at the crankshaft (the pinion's torque times
+ * the ring-gear ratio) against crankshaft speed: a table, linear between
+ * points, whose last point is the free-running speed with torque 0; above
+ * it the overrunning clutch transmits nothing, below the first speed (at
+ * rest, turning backward) the first point's torque holds.  A DC starter's
+ * straight line needs two points: (0 rpm, stall torque), (free speed, 0).
+ * The arrays are copied; replaces an earlier curve.  Allowed during a run.
+ * (Since 0.2.)
+ * @param dt         the drivetrain.
+ * @param n          number of points (2..64).
+ * @param speed_rpm  @p n crankshaft speeds [rpm] (0..1e4, strictly increasing).
+ * @param torque     @p n torques [N m] (0..1e5; the last one 0).
+ * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ */
+DS_API int ds_drivetrain_set_starter(ds_drivetrain *dt, int n, const double *speed_rpm,
+                                     const double *torque);
+
+/**
+ * Switch the starter on (nonzero: it drives the crankshaft with its torque
+ * curve) or off (0, the default).  Allowed during a run: the key of a
+ * start-stop cycle.  (Since 0.2.)
+ * @param dt  the drivetrain.
+ * @param on  nonzero: engaged.
+ * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_STATE (switched on without a
+ *         torque curve).
+ */
+DS_API int ds_drivetrain_set_starter_on(ds_drivetrain *dt, int on);
+
+/**
+ * The starter's torque at the crankshaft at a speed, as a run applies it
+ * (0 when the starter is off).  (Since 0.2.)
+ * @param dt           the drivetrain.
+ * @param speed_rpm    crankshaft speed [rpm] (finite).
+ * @param[out] torque  receives the torque [N m].
+ * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID (not finite).
+ */
+DS_API int ds_drivetrain_starter_torque(const ds_drivetrain *dt, double speed_rpm,
+                                        double *torque);
 
 /** Message of the last failed call on @p dt ("" if none). */
 DS_API const char *ds_drivetrain_last_error(const ds_drivetrain *dt);

@@ -160,10 +160,14 @@ DS_API int ds_engine_set_fuel(ds_engine *eng, double mass_per_cycle);
 DS_API int ds_engine_set_run_options(ds_engine *eng, const ds_run_options *opts);
 
 /**
- * Set the stall speed: a run that slows below it stops with ::DS_ERR_STALL.
- * Allowed during a run.
+ * Set the stall speed: a run that has been above it and slows below it
+ * returns ::DS_ERR_STALL once, with the state kept; a further advance goes
+ * on from there (the engine runs down to rest unless it recovers or the
+ * starter turns it).  A run that starts below it (cranking) is not
+ * stalled until it has been above it.  0 turns the check off.  Allowed
+ * during a run.
  * @param eng  the engine.
- * @param rpm  [rpm] (1..5000; default 50).
+ * @param rpm  [rpm] (0..5000; default 50; 0: never stalls).
  * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
  */
 DS_API int ds_engine_set_stall_speed(ds_engine *eng, double rpm);
@@ -179,7 +183,8 @@ DS_API int ds_engine_set_overspeed(ds_engine *eng, double rpm);
 
 /**
  * Validate the wiring and set the initial state at reference angle 0 and
- * speed @p speed_rpm [rpm] (10..20000); the components become part of the
+ * speed @p speed_rpm [rpm] (0..20000; 0: at rest, held by friction until
+ * the starter or a driving load turns it); the components become part of the
  * run (see the run-state rule in the file doc).  Cylinders whose cycle has
  * begun before the start motor until their first complete cycle.  May be
  * called again to restart.
@@ -228,7 +233,10 @@ DS_API int ds_engine_interrupt(ds_engine *eng);
  *         recorder could not write). */
 DS_API int ds_engine_advance_time(ds_engine *eng, double dt);
 
-/** Advance by @p deg [deg] (1e-6..1e9) of reference crank angle.
+/** Advance by @p deg [deg] (1e-6..1e9) of reference crank angle.  When the
+ * engine is held at rest the crank angle cannot advance: the call returns
+ * ::DS_ERR_STALL with the state kept (advance by time, or turn the starter
+ * on).
  * @return as ds_engine_advance_time(). */
 DS_API int ds_engine_advance_angle(ds_engine *eng, double deg);
 
@@ -245,7 +253,10 @@ typedef enum ds_engine_value_id {
     DS_EV_LOAD_TORQUE = 8,      /**< [N m] */
     DS_EV_FUEL = 9,             /**< fuel command per cylinder per cycle [kg] */
     DS_EV_CYCLE = 10,           /**< completed engine cycles (720 deg) since start */
-    DS_EV_VALUE_COUNT = 11      /**< number of values in this version */
+    DS_EV_STARTER_TORQUE = 11,  /**< starter torque at the crankshaft [N m] (since 0.2) */
+    DS_EV_MOTION =
+        12, /**< 1 turning forward, 0 held at rest, -1 turning backward (since 0.2) */
+    DS_EV_VALUE_COUNT = 13 /**< number of values in this version */
 } ds_engine_value_id;
 
 /**

@@ -4,8 +4,9 @@
  * answers: how many states it has, what they are at the start, what their
  * derivatives are, and what it outputs.  The engine assembles all
  * components' states into one vector; the solver integrates it with the
- * reference crank angle theta [rad] as the independent variable and knows
- * nothing of engines.  Discrete changes (valve events, start of
+ * reference crank angle theta [rad] as the independent variable while the
+ * engine turns, and with the scaled time near and at rest (solver/system.h),
+ * and knows nothing of engines.  Discrete changes (valve events, start of
  * injection, ignition, cycle bookkeeping) happen only between steps, in
  * handle_event(), after which the solver resets its stepper.
  */
@@ -27,36 +28,58 @@ typedef struct ds_range_report {
  * slice at both ends with its derivatives, for a cubic Hermite
  * interpolant (ds_step_state) on which a component finds peaks. */
 typedef struct ds_step {
-    double theta_a, theta_b; /* reference crank angle at both ends [rad] */
+    double x_a, x_b; /* the independent variable x at both ends [rad] */
     const double *y_a, *dy_a, *y_b, *dy_b;
+    /* Reference crank angle at both ends [rad]: equal to x up to a
+     * constant while running, so linear in x (ds_step_angle); slow, the
+     * chord of the angle's interpolant. */
+    double angle_a, angle_b;
 } ds_step;
 
-/* Cubic Hermite interpolation of n values between (y_a, dy_a) at theta_a
- * and (y_b, dy_b) at theta_b, at theta. */
-static inline void ds_hermite(double theta_a, double theta_b, const double *y_a,
-                              const double *dy_a, const double *y_b, const double *dy_b, int n,
-                              double theta, double *out)
+/* The reference crank angle at x within the step (linear in x). */
+static inline double ds_step_angle(const ds_step *st, double x)
 {
-    const double h = theta_b - theta_a;
-    const double u = h > 0 ? (theta - theta_a) / h : 1.0;
+    const double h = st->x_b - st->x_a;
+    return h > 0 ? st->angle_a + (x - st->x_a) * ((st->angle_b - st->angle_a) / h)
+                 : st->angle_b;
+}
+
+/* Cubic Hermite interpolation of n values between (y_a, dy_a) at x_a and
+ * (y_b, dy_b) at x_b, at x. */
+static inline void ds_hermite(double x_a, double x_b, const double *y_a, const double *dy_a,
+                              const double *y_b, const double *dy_b, int n, double x,
+                              double *out)
+{
+    const double h = x_b - x_a;
+    const double u = h > 0 ? (x - x_a) / h : 1.0;
     const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
     const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
     for (int i = 0; i < n; i++)
         out[i] = h00 * y_a[i] + h10 * h * dy_a[i] + h01 * y_b[i] + h11 * h * dy_b[i];
 }
 
-/* The interpolated slice (n states) at theta in [theta_a, theta_b]. */
-static inline void ds_step_state(const ds_step *st, int n, double theta, double *out)
+/* The interpolated slice (n states) at x in [x_a, x_b]. */
+static inline void ds_step_state(const ds_step *st, int n, double x, double *out)
 {
-    ds_hermite(st->theta_a, st->theta_b, st->y_a, st->dy_a, st->y_b, st->dy_b, n, theta, out);
+    ds_hermite(st->x_a, st->x_b, st->y_a, st->dy_a, st->y_b, st->dy_b, n, x, out);
 }
+
+/* Speed below which the solver's independent variable is the scaled time
+ * (solver/system.h) [rad/s]: about 19 rpm, below any cranking or running
+ * speed, so that normal operation is crank-angle resolved as in the paper. */
+#define DS_SLOW_OMEGA 2.0
 
 /* Signals shared by all components during one derivative evaluation. */
 typedef struct ds_signals {
     double theta; /* reference crank angle [rad] (cylinder 1: 0 = intake TDC) */
     double time;  /* [s] since the run began */
-    double omega; /* crankshaft speed [rad/s] */
+    double omega; /* crankshaft speed [rad/s] (zero or negative at rest or rocking back) */
     double alpha; /* crankshaft angular acceleration [rad/s^2] */
+    /* The independent variable x of the solver (solver/system.h): a
+     * component's derivative is its time rate times dt_dx [s/rad] plus its
+     * crank-angle rate times dtheta_dx [-].  Running, dt_dx = 1/omega and
+     * dtheta_dx = 1; slow, both are finite at any speed, zero included. */
+    double dt_dx, dtheta_dx;
     /* Where a failing derivatives() call says what left its range (NULL
      * outside the solver's evaluations). */
     ds_range_report *range;
@@ -100,17 +123,22 @@ typedef struct ds_component_ops {
     /* Outputs that other components read during this evaluation (e.g. a
      * manifold's gas properties), from the component's own state only. */
     void (*prepare)(void *self, const ds_signals *s, const double *y);
-    /* d(y)/d(theta).  Must not change discrete data (scratch outputs such
-     * as the torque are allowed).  0, DS_RHS_RETRY or DS_RHS_FATAL. */
+    /* d(y)/dx from the time and crank-angle rates (s->dt_dx, s->dtheta_dx;
+     * never a division by omega).  Must not change discrete data (scratch
+     * outputs such as the torque are allowed).  0, DS_RHS_RETRY or
+     * DS_RHS_FATAL. */
     int (*derivatives)(void *self, const ds_signals *s, const double *y, double *dy);
     /* Optional operations (NULL: none) are prepare, next_event,
      * handle_event, state_event, accept_step and data. */
-    /* The next fixed event strictly after theta [rad], or INFINITY. */
+    /* The next fixed event strictly after crank angle theta [rad], or
+     * INFINITY.  The solver reaches it when the crank angle first passes
+     * it going forward (the angle's highest value so far is the
+     * watermark: a shaft rocking back does not repeat an event). */
     double (*next_event)(const void *self, double theta);
     /* Discrete update at s->theta (an event reached); may change y.
      * 0 or a ds_status (the component's error is then set). */
     int (*handle_event)(void *self, const ds_signals *s, double *y);
-    /* State event function g(theta, y): the solver locates where g rises
+    /* State event function g(x, y): the solver locates where g rises
      * through 0 and then calls handle_event().  NULL or NAN: none active. */
     double (*state_event)(const void *self, const ds_signals *s, const double *y);
     /* After every accepted step: outputs, observers.  0 or a ds_status. */

@@ -41,7 +41,16 @@ static int op_initial_state(void *self, const ds_signals *s, double *y)
     cs->have_result = 0;
     cs->alpha = 0.0;
     *cs->alpha_out = 0.0;
+    cs->motion = cs->omega0 > 0 ? DS_CS_FORWARD : DS_CS_HELD;
+    cs->slow = cs->omega0 < DS_SLOW_OMEGA * (1.0 + DS_CS_SLOW_HYSTERESIS);
+    cs->running = cs->omega0 >= cs->stall_omega;
     return DS_OK;
+}
+
+/* v limited to [-r, r]. */
+static double sat(double v, double r)
+{
+    return v > r ? r : v < -r ? -r : v;
 }
 
 static int op_derivatives(void *self, const ds_signals *s, const double *y, double *dy)
@@ -61,19 +70,74 @@ static int op_derivatives(void *self, const ds_signals *s, const double *y, doub
         ds_error_copy(&cs->err, ds_drivetrain_error(cs->dt));
         return DS_RHS_FATAL;
     }
-    const double alpha =
-        (gas - k * w * w - fric - load) / (ds_drivetrain_total_inertia(cs->dt) + j);
+    const double starter = ds_drivetrain_starter_at(cs->dt, w);
+    const double inertia = ds_drivetrain_total_inertia(cs->dt) + j;
+    /* friction and load as applied, signed against the motion */
+    double f_app = fric, l_app = load, alpha;
+    if (cs->motion == DS_CS_FORWARD) {
+        alpha = (gas - k * w * w - fric - load + starter) / inertia;
+    } else {
+        const double drive = gas - k * w * w + starter - fmin(load, 0.0);
+        const double resist = fric + fmax(load, 0.0);
+        if (cs->motion == DS_CS_BACKWARD) {
+            f_app = -fric;
+            l_app = load > 0.0 ? -load : load;
+            alpha = (drive + resist) / inertia;
+        } else { /* held: the static reaction, friction's share first */
+            const double r = sat(drive, resist);
+            f_app = sat(r, fric);
+            l_app = r - f_app + fmin(load, 0.0);
+            alpha = (drive - r) / inertia;
+        }
+    }
     const double t_ind = gas - k * w * w - j * alpha;
-    dy[DS_CS_OMEGA] = alpha / w;
-    dy[DS_CS_WORK_IND] = t_ind;
-    dy[DS_CS_WORK_FRIC] = fric;
-    dy[DS_CS_WORK_LOAD] = load;
+    /* running, dt/dx = 1/omega and dtheta/dx = 1: written as before */
+    dy[DS_CS_OMEGA] = cs->slow ? alpha * s->dt_dx : alpha / w;
+    dy[DS_CS_WORK_IND] = t_ind * s->dtheta_dx;
+    dy[DS_CS_WORK_FRIC] = f_app * s->dtheta_dx;
+    dy[DS_CS_WORK_LOAD] = l_app * s->dtheta_dx;
     cs->t_ind = t_ind;
-    cs->t_fric = fric;
-    cs->t_load = load;
+    cs->t_fric = f_app;
+    cs->t_load = l_app;
+    cs->t_starter = starter;
     cs->alpha = alpha;
     *cs->alpha_out = alpha;
     return 0;
+}
+
+/* The mode changes as one event function rising through 0 (see the
+ * header): which one applies depends on the present modes. */
+static double op_state_event(const void *self, const ds_signals *s, const double *y)
+{
+    const ds_crankshaft *cs = self;
+    (void)s;
+    const double w = y[DS_CS_OMEGA];
+    if (!cs->slow)
+        return DS_SLOW_OMEGA - w;
+    switch (cs->motion) {
+    case DS_CS_FORWARD:
+        return fmax(w - DS_SLOW_OMEGA * (1.0 + DS_CS_SLOW_HYSTERESIS), -w);
+    case DS_CS_BACKWARD:
+        return w;
+    default:
+        return fabs(w) - DS_CS_BREAKAWAY;
+    }
+}
+
+/* A located mode change (the integrator resets its stepper after it). */
+static void change_mode(ds_crankshaft *cs, double *y)
+{
+    double *w = &y[DS_CS_OMEGA];
+    if (!cs->slow) {
+        cs->slow = 1;
+    } else if (cs->motion == DS_CS_FORWARD && *w > 0.5 * DS_SLOW_OMEGA) {
+        cs->slow = 0;
+    } else if (cs->motion != DS_CS_HELD) {
+        *w = 0.0; /* at rest: held until the torque breaks it away */
+        cs->motion = DS_CS_HELD;
+    } else {
+        cs->motion = *w > 0 ? DS_CS_FORWARD : DS_CS_BACKWARD;
+    }
 }
 
 static double op_next_event(const void *self, double theta)
@@ -110,6 +174,10 @@ static void finish_cycle(ds_crankshaft *cs, const ds_signals *s, const double *y
 static int op_handle_event(void *self, const ds_signals *s, double *y)
 {
     ds_crankshaft *cs = self;
+    if (s->fired == cs) {
+        change_mode(cs, y);
+        return DS_OK;
+    }
     double x = fmod(s->theta, CYCLE);
     if (!(x < EVENT_EPS || CYCLE - x < EVENT_EPS))
         return DS_OK;
@@ -129,10 +197,15 @@ static int op_accept_step(void *self, const ds_signals *s, const double *y)
     ds_crankshaft *cs = self;
     const double w = y[DS_CS_OMEGA];
     ds_extremum_push(&cs->omega, s->theta, w);
-    if (w < cs->stall_omega)
+    if (w >= cs->stall_omega)
+        cs->running = 1;
+    else if (cs->running &&
+             cs->stall_omega > 0) { /* reported once: a further advance runs down */
+        cs->running = 0;
         return ds_fail(&cs->err, DS_ERR_STALL,
                        "engine stalled: %g rpm is below the stall speed %g rpm at t = %.6g s",
                        w * 30.0 / M_PI, cs->stall_rpm, s->time);
+    }
     if (w > cs->overspeed_omega)
         return ds_fail(&cs->err, DS_ERR_OVERSPEED,
                        "engine overspeed: %g rpm is above the limit %g rpm at t = %.6g s",
@@ -179,7 +252,11 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
         return 1;
     case 7:
         *ptr = &cs->t_ind;
-        *size = 4 * sizeof cs->t_ind;
+        *size = 5 * sizeof cs->t_ind;
+        return 1;
+    case 8:
+        *ptr = &cs->motion;
+        *size = 3 * sizeof cs->motion;
         return 1;
     default:
         return 0;
@@ -188,5 +265,5 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
 
 const ds_component_ops ds_crankshaft_ops = {
     "crankshaft",  op_state_size,   op_state_scale, op_initial_state, NULL,     op_derivatives,
-    op_next_event, op_handle_event, NULL,           op_accept_step,   op_error, op_data,
+    op_next_event, op_handle_event, op_state_event, op_accept_step,   op_error, op_data,
 };

@@ -6,7 +6,19 @@
  *
  * where j_i = m_rec x'^2 and k_i = m_rec x' x'' carry the reciprocating
  * inertia exactly (the alpha part of each cylinder's inertia torque is
- * moved to the left-hand side), and d(omega)/d(theta) = alpha/omega. */
+ * moved to the left-hand side), and d(omega)/dx = alpha dt/dx.
+ *
+ * Zero speed: friction and a positive (resisting) load act against the
+ * motion, so the shaft has three modes.  Turning forward or backward,
+ * they take the sign that opposes it; held (omega = 0 exactly), they
+ * balance the driving torque D (gas, velocity term, starter, a driving
+ * load) up to their static sum R, and the shaft breaks away with
+ * alpha = (D - sat(D, R)) / J, continuous in D.  Each mode change is a
+ * located state event: omega reaching 0 turning (held, or straight on
+ * backward when |D| > R: the rock-back at stop), |omega| reaching
+ * DS_CS_BREAKAWAY held (turning), and omega crossing DS_SLOW_OMEGA (the
+ * system's independent variable, solver/system.h), with a hysteresis so
+ * that the event function starts negative after every change. */
 #ifndef DS_COMPONENTS_CRANKSHAFT_H
 #define DS_COMPONENTS_CRANKSHAFT_H
 
@@ -22,6 +34,15 @@ enum ds_crankshaft_state {
     DS_CS_STATE_COUNT = 4
 };
 
+/* Motion modes. */
+enum { DS_CS_BACKWARD = -1, DS_CS_HELD = 0, DS_CS_FORWARD = 1 };
+
+/* Speed at which a held shaft counts as turning [rad/s]. */
+#define DS_CS_BREAKAWAY 1e-6
+/* Relative hysteresis of the switch back from the scaled time to the
+ * crank angle above DS_SLOW_OMEGA. */
+#define DS_CS_SLOW_HYSTERESIS 1e-3
+
 typedef struct ds_crankshaft {
     ds_error err;
     ds_cylinder **cyl; /* borrowed from the engine */
@@ -33,8 +54,13 @@ typedef struct ds_crankshaft {
     double stall_rpm, overspeed_rpm; /* the limits as set [rpm], for messages */
     double overspeed_omega;
     double work_scale; /* [J] */
-    /* scratch of the last evaluation */
-    double t_ind, t_fric, t_load, alpha;
+    /* scratch of the last evaluation: indicated, friction, load and
+     * starter torques [N m] as applied (signed against the motion) */
+    double t_ind, t_fric, t_load, alpha, t_starter;
+    /* discrete modes: motion (DS_CS_FORWARD...), slow (the system runs on
+     * the scaled time), running (has been above the stall speed since it
+     * last stalled) */
+    int motion, slow, running;
     /* the engine cycle in progress */
     int started;
     long cycles;

@@ -60,8 +60,9 @@ typedef struct cyl_cycle {
  * needs (m, m_fb, T): a peak between step ends is found on them. */
 #define PEAK_STATES 3
 typedef struct cyl_window {
-    int n; /* steps held (0..2) */
-    double theta_a[2], theta_b[2];
+    int n;                         /* steps held (0..2) */
+    double x_a[2], x_b[2];         /* the steps' independent variable */
+    double angle_a[2], angle_b[2]; /* and crank angle at their ends */
     double y_a[2][PEAK_STATES], dy_a[2][PEAK_STATES], y_b[2][PEAK_STATES], dy_b[2][PEAK_STATES];
 } cyl_window;
 
@@ -298,7 +299,7 @@ static int evaluate(ds_cylinder *c, const ds_signals *s, const double *y, double
     /* Wall heat transfer [W], positive into the gas. */
     double qdot = 0.0;
     if (c->opts.heat_transfer != DS_HEAT_TRANSFER_NONE) {
-        const double sp = ds_crank_mean_piston_speed(&c->crank, omega);
+        const double sp = ds_crank_mean_piston_speed(&c->crank, fabs(omega));
         double hc;
         if (c->opts.heat_transfer == DS_HEAT_TRANSFER_WOSCHNI) {
             int comb = c->cyc.ignited && local < c->event[EV_EVO];
@@ -324,23 +325,28 @@ static int evaluate(ds_cylinder *c, const ds_signals *s, const double *y, double
         }
     }
 
-    /* Mass, composition and energy: d/dtheta = (1/omega) d/dt. */
-    const double inv_w = 1.0 / omega;
-    const double dm = (mdot[0] + mdot[1]) * inv_w + dmb;
-    const double dmfb = (fbdot[0] + fbdot[1]) * inv_w + dmb;
+    /* Mass, composition and energy per x (solver/system.h): time rates
+     * times dt/dx, crank-angle rates (burning, volume) times dtheta/dx. */
+    const double inv_w = s->dt_dx, ra = s->dtheta_dx;
+    /* burning advances only while the crank turns forward (Watson's law
+     * is a function of the crank angle; a shaft rocking back at stop does
+     * not unburn fuel) */
+    const double dmb_x = dmb * fmax(ra, 0.0), dv = k.dv * ra;
+    const double dm = (mdot[0] + mdot[1]) * inv_w + dmb_x;
+    const double dmfb = (fbdot[0] + fbdot[1]) * inv_w + dmb_x;
     const double dF = (dmfb * m - mfb * dm) / (ma * ma);
     const double dQ = qdot * inv_w;
-    const double dH = (hdot[0] + hdot[1]) * inv_w + c->h_fuel * dmb;
+    const double dH = (hdot[0] + hdot[1]) * inv_w + c->h_fuel * dmb_x;
     /* m du = -p dV + dQ + sum h dm - u dm;  du = u_T dT + u_p dp + u_F dF
      * and pV = mRT with R = R(T, p, F): solved for dT and dp. */
     const double inv_m = 1.0 / m, inv_r = 1.0 / g.R;
-    const double e = (-p * k.dv + dQ + dH - g.u * dm) * inv_m - g.du_dF * dF;
+    const double e = (-p * dv + dQ + dH - g.u * dm) * inv_m - g.du_dF * dF;
     double dT;
     if (g.du_dp == 0.0 && g.dR_dp == 0.0) {
         dT = e / g.du_dT; /* frozen: p does not enter u or R */
     } else {
         const double pd = p / (1.0 - p * g.dR_dp * inv_r);
-        const double a0 = pd * (dm * inv_m - k.dv / k.v + g.dR_dF * dF * inv_r);
+        const double a0 = pd * (dm * inv_m - dv / k.v + g.dR_dF * dF * inv_r);
         const double b0 = pd * (1.0 / T + g.dR_dT * inv_r);
         dT = (e - g.du_dp * a0) / (g.du_dT + g.du_dp * b0);
     }
@@ -355,14 +361,14 @@ static int evaluate(ds_cylinder *c, const ds_signals *s, const double *y, double
         dy[DS_CY_BURNED_FUEL] = dmfb;
         dy[DS_CY_TEMPERATURE] = dT;
         dy[DS_CY_IGNITION] = dign;
-        dy[DS_CY_WORK] = p * k.dv;
+        dy[DS_CY_WORK] = p * dv;
         dy[DS_CY_HEAT] = dQ;
         dy[DS_CY_INTAKE_MASS] = mdot[0] * inv_w;
         dy[DS_CY_EXHAUST_MASS] = mdot[1] * inv_w;
         dy[DS_CY_INTAKE_ENTH] = hdot[0] * inv_w;
         dy[DS_CY_EXHAUST_ENTH] = hdot[1] * inv_w;
-        dy[DS_CY_FUEL_BURNED] = dmb;
-        dy[DS_CY_FUEL_TOTAL] = dmb;
+        dy[DS_CY_FUEL_BURNED] = dmb_x;
+        dy[DS_CY_FUEL_TOTAL] = dmb_x;
     }
     /* Torque by virtual work; the reciprocating mass's share is split into
      * a position-dependent inertia j and the velocity term k omega^2 so that
@@ -677,12 +683,14 @@ double ds_cylinder_friction_torque(const ds_cylinder *c, double omega)
 
 static void window_push(cyl_window *w, const ds_step *st)
 {
-    if (w->n == 2 || (w->n == 1 && w->theta_b[0] != st->theta_a)) {
+    if (w->n == 2 || (w->n == 1 && w->x_b[0] != st->x_a)) {
         /* keep the newer one; a gap (restart) empties the window */
-        int keep = w->n == 2 && w->theta_b[1] == st->theta_a;
+        int keep = w->n == 2 && w->x_b[1] == st->x_a;
         if (keep) {
-            w->theta_a[0] = w->theta_a[1];
-            w->theta_b[0] = w->theta_b[1];
+            w->x_a[0] = w->x_a[1];
+            w->x_b[0] = w->x_b[1];
+            w->angle_a[0] = w->angle_a[1];
+            w->angle_b[0] = w->angle_b[1];
             memcpy(w->y_a[0], w->y_a[1], sizeof w->y_a[0]);
             memcpy(w->dy_a[0], w->dy_a[1], sizeof w->dy_a[0]);
             memcpy(w->y_b[0], w->y_b[1], sizeof w->y_b[0]);
@@ -691,27 +699,33 @@ static void window_push(cyl_window *w, const ds_step *st)
         w->n = keep ? 1 : 0;
     }
     const int k = w->n++;
-    w->theta_a[k] = st->theta_a;
-    w->theta_b[k] = st->theta_b;
+    w->x_a[k] = st->x_a;
+    w->x_b[k] = st->x_b;
+    w->angle_a[k] = st->angle_a;
+    w->angle_b[k] = st->angle_b;
     memcpy(w->y_a[k], st->y_a, sizeof w->y_a[k]);
     memcpy(w->dy_a[k], st->dy_a, sizeof w->dy_a[k]);
     memcpy(w->y_b[k], st->y_b, sizeof w->y_b[k]);
     memcpy(w->dy_b[k], st->dy_b, sizeof w->dy_b[k]);
 }
 
-/* Pressure (which 0) or temperature (1) on the window's interpolant at
- * reference angle theta. */
-static double window_value(const ds_cylinder *c, const cyl_window *w, double theta, int which)
+/* The window's step k as a ds_step. */
+static ds_step window_step(const cyl_window *w, int k)
 {
-    const int k = theta <= w->theta_b[0] ? 0 : 1;
-    const ds_step st = {w->theta_a[k], w->theta_b[k], w->y_a[k],
-                        w->dy_a[k],    w->y_b[k],     w->dy_b[k]};
+    return (ds_step){w->x_a[k], w->x_b[k],  w->y_a[k],     w->dy_a[k],
+                     w->y_b[k], w->dy_b[k], w->angle_a[k], w->angle_b[k]};
+}
+
+/* Pressure (which 0) or temperature (1) on the window's interpolant at x. */
+static double window_value(const ds_cylinder *c, const cyl_window *w, double x, int which)
+{
+    const ds_step st = window_step(w, x <= w->x_b[0] ? 0 : 1);
     double y[PEAK_STATES];
-    ds_step_state(&st, PEAK_STATES, theta, y);
+    ds_step_state(&st, PEAK_STATES, x, y);
     if (which == 1)
         return y[DS_CY_TEMPERATURE];
     double p, u;
-    ds_cylinder_gas_state(c, wrap(theta + c->phase), y, &p, &u);
+    ds_cylinder_gas_state(c, wrap(ds_step_angle(&st, x) + c->phase), y, &p, &u);
     return p;
 }
 
@@ -721,7 +735,7 @@ static void window_max(const ds_cylinder *c, const cyl_window *w, int which, dou
                        double *value)
 {
     const double r = 0.6180339887498949;
-    double a = w->theta_a[0], b = w->theta_b[1];
+    double a = w->x_a[0], b = w->x_b[1];
     double x1 = b - r * (b - a), x2 = a + r * (b - a);
     double f1 = window_value(c, w, x1, which), f2 = window_value(c, w, x2, which);
     while (b - a > 1e-10) {
@@ -739,7 +753,9 @@ static void window_max(const ds_cylinder *c, const cyl_window *w, int which, dou
             f1 = window_value(c, w, x1, which);
         }
     }
-    *at = f1 > f2 ? x1 : x2;
+    const double x = f1 > f2 ? x1 : x2;
+    const ds_step st = window_step(w, x <= w->x_b[0] ? 0 : 1);
+    *at = ds_step_angle(&st, x); /* the crank angle of the maximum */
     *value = fmax(f1, f2);
 }
 

@@ -9,6 +9,9 @@
 
 enum { LOAD_CONSTANT, LOAD_SCHEDULE, LOAD_CALLBACK };
 
+/* Points of a starter's torque curve (the header's documented limit). */
+#define DS_STARTER_MAX_POINTS 64
+
 struct ds_drivetrain {
     int refs;
     ds_context *ctx;
@@ -26,6 +29,10 @@ struct ds_drivetrain {
     double *sched_t, *sched_q;
     ds_load_fn load_fn;
     void *load_user;
+    /* starter: torque at the crankshaft [N m] against speed [rad/s] */
+    int starter_n;
+    double starter_w[DS_STARTER_MAX_POINTS], starter_q[DS_STARTER_MAX_POINTS];
+    int starter_on;
 };
 
 int ds_drivetrain_new(ds_drivetrain **out, ds_context *ctx, double engine_inertia)
@@ -285,6 +292,83 @@ int ds_drivetrain_load_torque(ds_drivetrain *dt, double omega, double time, doub
                        isfinite(omega) ? "time" : "omega");
     int rc = ds_drivetrain_eval_load(dt, omega, time, torque);
     return rc == DS_OK ? ds_ok(&dt->err) : rc;
+}
+
+int ds_drivetrain_set_starter(ds_drivetrain *dt, int n, const double *speed_rpm,
+                              const double *torque)
+{
+    if (dt == NULL)
+        return DS_ERR_NULL;
+    if (speed_rpm == NULL || torque == NULL)
+        return ds_fail(&dt->err, DS_ERR_NULL, "%s is NULL",
+                       speed_rpm == NULL ? "speed_rpm" : "torque");
+    if (n < 2 || n > DS_STARTER_MAX_POINTS)
+        return ds_fail(&dt->err, DS_ERR_INVALID, "n = %d is outside 2..%d", n,
+                       DS_STARTER_MAX_POINTS);
+    for (int i = 0; i < n; i++) {
+        if (!ds_in_range(speed_rpm[i], 0.0, 1e4) ||
+            (i > 0 && !(speed_rpm[i] > speed_rpm[i - 1])))
+            return ds_fail(&dt->err, DS_ERR_INVALID,
+                           "speed_rpm[%d] = %g: speeds must be in 0..1e4 rpm and strictly "
+                           "increasing",
+                           i, speed_rpm[i]);
+        if (!ds_in_range(torque[i], 0.0, 1e5))
+            return ds_fail(&dt->err, DS_ERR_INVALID, "torque[%d] = %g N m is outside 0..1e5", i,
+                           torque[i]);
+    }
+    if (torque[n - 1] != 0.0)
+        return ds_fail(&dt->err, DS_ERR_INVALID,
+                       "torque[%d] = %g N m: the last point is the free-running speed, where "
+                       "the starter's torque is 0",
+                       n - 1, torque[n - 1]);
+    for (int i = 0; i < n; i++) {
+        dt->starter_w[i] = speed_rpm[i] * M_PI / 30.0;
+        dt->starter_q[i] = torque[i];
+    }
+    dt->starter_n = n;
+    dt->revision++;
+    return ds_ok(&dt->err);
+}
+
+int ds_drivetrain_set_starter_on(ds_drivetrain *dt, int on)
+{
+    if (dt == NULL)
+        return DS_ERR_NULL;
+    if (on && dt->starter_n == 0)
+        return ds_fail(&dt->err, DS_ERR_STATE,
+                       "the starter has no torque curve: call ds_drivetrain_set_starter()");
+    dt->starter_on = on != 0;
+    dt->revision++;
+    return ds_ok(&dt->err);
+}
+
+double ds_drivetrain_starter_at(const ds_drivetrain *dt, double omega)
+{
+    if (!dt->starter_on)
+        return 0.0;
+    const double *w = dt->starter_w, *q = dt->starter_q;
+    const int n = dt->starter_n;
+    if (omega <= w[0]) /* at rest and turning backward: the first point's torque */
+        return q[0];
+    if (omega >= w[n - 1]) /* the overrunning clutch: nothing above free speed */
+        return 0.0;
+    int i = 1;
+    while (omega > w[i])
+        i++;
+    return q[i - 1] + (omega - w[i - 1]) * (q[i] - q[i - 1]) / (w[i] - w[i - 1]);
+}
+
+int ds_drivetrain_starter_torque(const ds_drivetrain *dt, double speed_rpm, double *torque)
+{
+    if (dt == NULL)
+        return DS_ERR_NULL;
+    if (torque == NULL)
+        return ds_fail_query(&dt->err, DS_ERR_NULL, "torque is NULL");
+    if (!isfinite(speed_rpm))
+        return ds_fail_query(&dt->err, DS_ERR_INVALID, "speed_rpm = %g is not finite",
+                             speed_rpm);
+    *torque = ds_drivetrain_starter_at(dt, speed_rpm * M_PI / 30.0);
+    return DS_OK;
 }
 
 unsigned ds_drivetrain_revision(const ds_drivetrain *dt)

@@ -13,6 +13,9 @@ double ds_drivetrain_total_inertia(const ds_drivetrain *dt);
 /* Load torque at (omega, time); DS_OK or DS_ERR_CALLBACK (message set). */
 int ds_drivetrain_eval_load(ds_drivetrain *dt, double omega, double time, double *torque);
 
+/* Starter torque at the crankshaft at speed omega [rad/s] (0 when off). */
+double ds_drivetrain_starter_at(const ds_drivetrain *dt, double omega);
+
 /* Changes since creation: a counter the engine compares to reset its stepper. */
 unsigned ds_drivetrain_revision(const ds_drivetrain *dt);
 

@@ -452,8 +452,8 @@ static int op_initial_state(void *self, const ds_signals *s, double *y)
     return DS_OK;
 }
 
-/* d(integral)/dtheta = e / omega, frozen while a limit holds the command
- * and the error would push further into it (anti-windup). */
+/* d(integral)/dx = e dt/dx (the time integral of the error), frozen while a limit holds the
+ * command and the error would push further into it (anti-windup). */
 static int op_derivatives(void *self, const ds_signals *s, const double *y, double *dy)
 {
     ds_governor *g = self;
@@ -468,7 +468,7 @@ static int op_derivatives(void *self, const ds_signals *s, const double *y, doub
     const double raw = g->bias + g->kp * e + g->ki * y[0];
     int pushing = (raw > f && e > 0) || (raw < f && e < 0);
     if (!(held && pushing))
-        dy[0] = e / s->omega;
+        dy[0] = e * s->dt_dx;
     return 0;
 }
 

@@ -250,7 +250,7 @@ static int op_derivatives(void *self, const ds_signals *s, const double *y, doub
     const double ma = mass - mfb;
     /* u and its partials come from prepare(), which saw this same state:
      * the frozen properties do not depend on pressure. */
-    const double inv_w = 1.0 / s->omega;
+    const double inv_w = s->dt_dx; /* dt/dx: 1/omega while running */
     const double dm = m->acc_mdot * inv_w;
     const double dmfb = m->acc_fbdot * inv_w;
     const double dF = (dmfb * mass - mfb * dm) / (ma * ma);

@@ -386,7 +386,7 @@ static int op_derivatives(void *self, const ds_signals *s, const double *y, doub
         ds_clamp_hit(&tc->clamp, y[TC_OMEGA], MIN_OMEGA);
     tc_out o;
     evaluate(tc, w, &o);
-    const double inv_w = 1.0 / s->omega;
+    const double inv_w = s->dt_dx; /* dt/dx: 1/omega while running */
     /* Compressor: inlet gas out of its manifold, cooled delivery into the next. */
     const ds_gas_view *c1 = ds_manifold_gas(tc->port[DS_TC_COMPRESSOR_IN]);
     ds_gas_view d;

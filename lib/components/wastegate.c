@@ -202,7 +202,7 @@ static int op_derivatives(void *self, const ds_signals *s, const double *y, doub
     const double h = q * up->h, fb = q * up->F / (1.0 + up->F);
     ds_manifold_add_flow(wg->port[0], -q, -h, -fb);
     ds_manifold_add_flow(wg->port[1], q, h, fb);
-    dy[0] = q / s->omega;
+    dy[0] = q * s->dt_dx;
     return 0;
 }
 

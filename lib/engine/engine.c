@@ -32,7 +32,7 @@
 
 /* Instantaneous engine outputs at the current (or sampled) state. */
 typedef struct engine_out {
-    double time, theta, omega, alpha, t_ind, t_fric, t_load, fuel, cycles;
+    double time, theta, omega, alpha, t_ind, t_fric, t_load, fuel, cycles, t_starter, motion;
 } engine_out;
 
 typedef struct sampler {
@@ -377,8 +377,8 @@ int ds_engine_set_stall_speed(ds_engine *e, double rpm)
 {
     if (e == NULL)
         return DS_ERR_NULL;
-    if (!ds_in_range(rpm, 1.0, 5000.0))
-        return ds_fail(&e->err, DS_ERR_INVALID, "rpm = %g is outside 1..5000", rpm);
+    if (!ds_in_range(rpm, 0.0, 5000.0))
+        return ds_fail(&e->err, DS_ERR_INVALID, "rpm = %g is outside 0..5000", rpm);
     e->stall_rpm = rpm;
     e->cs.stall_omega = rpm * M_PI / 30.0;
     e->cs.stall_rpm = rpm;
@@ -433,8 +433,17 @@ static int compute_outputs(ds_engine *e, double theta, const double *y)
     double fuel = e->fuel; /* the command a cylinder would latch now */
     if (e->gov != NULL && ds_governor_command(e->gov, y[0], y[w], &fuel) != DS_OK)
         return ds_error_copy(&e->err, ds_governor_error(e->gov));
-    e->out = (engine_out){y[0],         theta,        y[w], e->cs.alpha,         e->cs.t_ind,
-                          e->cs.t_fric, e->cs.t_load, fuel, (double)e->cs.cycles};
+    e->out = (engine_out){y[0],
+                          theta,
+                          y[w],
+                          e->cs.alpha,
+                          e->cs.t_ind,
+                          e->cs.t_fric,
+                          e->cs.t_load,
+                          fuel,
+                          (double)e->cs.cycles,
+                          e->cs.t_starter,
+                          (double)e->cs.motion};
     return DS_OK;
 }
 
@@ -661,8 +670,8 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
 {
     if (e == NULL)
         return DS_ERR_NULL;
-    if (!ds_in_range(speed_rpm, 10.0, 2e4))
-        return ds_fail(&e->err, DS_ERR_INVALID, "speed_rpm = %g is outside 10..20000",
+    if (!ds_in_range(speed_rpm, 0.0, 2e4))
+        return ds_fail(&e->err, DS_ERR_INVALID, "speed_rpm = %g is outside 0..20000",
                        speed_rpm);
     if (e->n == 0)
         return ds_fail(&e->err, DS_ERR_STATE, "the engine has no cylinders");
@@ -728,6 +737,7 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
     if (rc == DS_OK)
         rc = ds_system_add(&e->sys, &ds_crankshaft_ops, cs);
     e->sys.omega = cs->omega0; /* sets the time scale */
+    e->sys.slow = &cs->slow;
     if (rc == DS_OK)
         rc = ds_system_finalize(&e->sys);
     if (rc != DS_OK) {
@@ -828,10 +838,19 @@ int ds_engine_value(ds_engine *e, int id, double *out)
     if (!e->started)
         return ds_fail(&e->err, DS_ERR_STATE, "call ds_engine_start() first");
     const engine_out *o = &e->out;
-    const double v[DS_EV_VALUE_COUNT] = {
-        o->time,  o->theta / DEG, o->omega * 30.0 / M_PI, o->omega,  o->alpha,
-        o->t_ind, o->t_fric,      o->t_ind - o->t_fric,   o->t_load, o->fuel,
-        o->cycles};
+    const double v[DS_EV_VALUE_COUNT] = {o->time,
+                                         o->theta / DEG,
+                                         o->omega * 30.0 / M_PI,
+                                         o->omega,
+                                         o->alpha,
+                                         o->t_ind,
+                                         o->t_fric,
+                                         o->t_ind - o->t_fric,
+                                         o->t_load,
+                                         o->fuel,
+                                         o->cycles,
+                                         o->t_starter,
+                                         o->motion};
     *out = v[id];
     return DS_OK;
 }
@@ -897,7 +916,7 @@ typedef struct snapshot_header {
 } snapshot_header;
 
 #define SNAPSHOT_MAGIC   0x32535344u
-#define SNAPSHOT_VERSION 2u
+#define SNAPSHOT_VERSION 3u
 #define FNV_OFFSET       1469598103934665603ull
 #define FNV_PRIME        1099511628211ull
 
@@ -959,7 +978,7 @@ static size_t snapshot_size(const ds_engine *e, uint64_t *shape)
 {
     *shape = fnv(FNV_OFFSET, &e->sys.n, sizeof e->sys.n);
     size_t data = walk_data(e, NULL, 0, shape);
-    return sizeof(snapshot_header) + (2 + (size_t)e->sys.n) * sizeof(double) + sizeof e->out +
+    return sizeof(snapshot_header) + (3 + (size_t)e->sys.n) * sizeof(double) + sizeof e->out +
            sizeof e->sys.alpha + data;
 }
 
@@ -997,7 +1016,8 @@ int ds_engine_save_state(const ds_engine *e, void *buf, size_t size)
     size_t off = 0;
     memcpy(b, &h, sizeof h);
     off += sizeof h;
-    double th[2] = {ds_integrator_theta(e->in), ds_integrator_step_guess(e->in)};
+    double th[3] = {ds_integrator_x(e->in), ds_integrator_step_guess(e->in),
+                    ds_integrator_theta_hi(e->in)};
     memcpy(b + off, th, sizeof th);
     off += sizeof th;
     memcpy(b + off, ds_integrator_state(e->in), (size_t)e->sys.n * sizeof(double));
@@ -1050,13 +1070,13 @@ int ds_engine_restore_state(ds_engine *e, const void *buf, size_t size)
                        (unsigned long long)h.n, (unsigned long long)h.shape, e->sys.n,
                        (unsigned long long)shape);
     size_t off = sizeof h;
-    double th[2];
+    double th[3];
     memcpy(th, b + off, sizeof th);
     off += sizeof th;
     double *ycopy = e->dy_scratch; /* aligned scratch of n doubles */
     memcpy(ycopy, b + off, (size_t)e->sys.n * sizeof(double));
     off += (size_t)e->sys.n * sizeof(double);
-    int finite = isfinite(th[0]) && isfinite(th[1]) && th[1] > 0;
+    int finite = isfinite(th[0]) && isfinite(th[1]) && th[1] > 0 && isfinite(th[2]);
     for (int i = 0; i < e->sys.n; i++)
         finite = finite && isfinite(ycopy[i]);
     if (!finite)
@@ -1067,7 +1087,7 @@ int ds_engine_restore_state(ds_engine *e, const void *buf, size_t size)
     memcpy(&e->sys.alpha, b + off, sizeof e->sys.alpha);
     off += sizeof e->sys.alpha;
     walk_data(e, (unsigned char *)(uintptr_t)(b + off), -1, NULL);
-    ds_integrator_set_state(e->in, th[0], ycopy, th[1]);
+    ds_integrator_set_state(e->in, th[0], ycopy, th[1], th[2]);
     return ds_ok(&e->err);
 }
 

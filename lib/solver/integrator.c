@@ -38,7 +38,8 @@ struct ds_integrator {
      * reuses the end derivative as the next start derivative and as the
      * dense output's; the multistep methods go through gsl's evolve. */
     int own_loop;
-    double theta;
+    double x;          /* the independent variable (solver/system.h) [rad] */
+    double theta_hi;   /* highest crank angle reached: fixed events lie ahead of it */
     double h;          /* current step-size guess [rad] */
     double max_step;   /* [rad] */
     double fixed_step; /* [rad]; 0: adaptive (the real-time mode otherwise) */
@@ -56,13 +57,13 @@ struct ds_integrator {
     double *dy_b; /* derivative at its end */
     double *y_s;  /* interpolated state */
     double *dy_s; /* interpolated derivative */
-    double theta_a;
-    double theta_o; /* origin of a step being re-integrated (redo_to) */
+    double x_a;
+    double x_o; /* origin of a step being re-integrated (redo_to) */
     double *y_o;
     double *dy_o;
-    double sampled_to; /* samples up to this angle have been emitted */
-    int dy_a_valid;    /* dy_a = f(theta, y) of the current state */
-    int dy_b_valid;    /* dy_b = f(theta, y): the last step's end derivative */
+    double sampled_to; /* samples up to this crank angle have been emitted */
+    int dy_a_valid;    /* dy_a = f(x, y) of the current state */
+    int dy_b_valid;    /* dy_b = f(x, y): the last step's end derivative */
     ds_sample_hook hook;
     atomic_int *interrupt; /* set by another thread: return at the next step */
     long steps;
@@ -228,7 +229,15 @@ void ds_integrator_free(ds_integrator *in)
 
 double ds_integrator_theta(const ds_integrator *in)
 {
-    return in->theta;
+    return in->y[DS_SYS_THETA];
+}
+double ds_integrator_x(const ds_integrator *in)
+{
+    return in->x;
+}
+double ds_integrator_theta_hi(const ds_integrator *in)
+{
+    return in->theta_hi;
 }
 const double *ds_integrator_state(const ds_integrator *in)
 {
@@ -288,11 +297,11 @@ static int component_fail(ds_integrator *in, int i, int rc, ds_error *err)
     return ds_fail(err, rc, "%s: %s", e->ops->kind, ds_status_str(rc));
 }
 
-/* Evaluate every component's state-event function at (theta, y). */
-static void state_events(ds_integrator *in, double theta, const double *y, double *g)
+/* Evaluate every component's state-event function at (x, y). */
+static void state_events(ds_integrator *in, double x, const double *y, double *g)
 {
     ds_signals s;
-    ds_system_signals(in->sys, theta, y, &s);
+    ds_system_signals(in->sys, x, y, &s);
     for (int i = 0; i < in->sys->count; i++) {
         ds_system_entry *e = &in->sys->entries[i];
         g[i] = e->ops->state_event ? e->ops->state_event(e->self, &s, y + e->offset) : NAN;
@@ -304,7 +313,7 @@ static void state_events(ds_integrator *in, double theta, const double *y, doubl
 static int handle_events(ds_integrator *in, int fired, ds_error *err)
 {
     ds_signals s;
-    ds_system_signals(in->sys, in->theta, in->y, &s);
+    ds_system_signals(in->sys, in->x, in->y, &s);
     s.fired = fired >= 0 ? in->sys->entries[fired].self : NULL;
     for (int i = 0; i < in->sys->count; i++) {
         ds_system_entry *e = &in->sys->entries[i];
@@ -315,13 +324,13 @@ static int handle_events(ds_integrator *in, int fired, ds_error *err)
     }
     reset(in);
     in->events++;
-    state_events(in, in->theta, in->y, in->g_prev);
+    state_events(in, in->x, in->y, in->g_prev);
     return DS_OK;
 }
 
 static int map_gsl(ds_integrator *in, int status, ds_error *err)
 {
-    double deg = in->theta * 180.0 / M_PI;
+    double deg = in->x * 180.0 / M_PI;
     /* A caller's callback that stopped the derivative said so in its
      * component (other statuses there may be from earlier, unrelated calls). */
     for (int i = 0; i < in->sys->count; i++) {
@@ -346,9 +355,9 @@ static int map_gsl(ds_integrator *in, int status, ds_error *err)
                    in->type->name, deg, gsl_strerror(status));
 }
 
-static int rhs_at(ds_integrator *in, double theta, const double *y, double *dy, ds_error *err)
+static int rhs_at(ds_integrator *in, double x, const double *y, double *dy, ds_error *err)
 {
-    int rc = gsl_rhs(theta, y, dy, in->sys);
+    int rc = gsl_rhs(x, y, dy, in->sys);
     return rc == GSL_SUCCESS ? DS_OK : map_gsl(in, rc, err);
 }
 
@@ -362,12 +371,12 @@ static void swap(double **a, double **b)
     *b = t;
 }
 
-/* One accepted step of a Runge-Kutta method from (theta, y) toward
- * theta1, with gsl's step and control objects: the start derivative is the
+/* One accepted step of a Runge-Kutta method from (x, y) toward
+ * x1, with gsl's step and control objects: the start derivative is the
  * previous step's end derivative (no evaluation), the end derivative is
  * kept for the next step and the dense output.  A trial whose derivative
  * asks for a smaller step (DS_RHS_RETRY) is halved. */
-static int own_step(ds_integrator *in, double theta1, ds_error *err)
+static int own_step(ds_integrator *in, double x1, ds_error *err)
 {
     const size_t bytes = (size_t)in->sys->n * sizeof *in->y;
     if (in->dy_b_valid) { /* the last step's end derivative starts this one */
@@ -376,22 +385,22 @@ static int own_step(ds_integrator *in, double theta1, ds_error *err)
         in->dy_a_valid = 1;
     }
     if (!in->dy_a_valid) {
-        int rc = rhs_at(in, in->theta, in->y, in->dy_a, err);
+        int rc = rhs_at(in, in->x, in->y, in->dy_a, err);
         if (rc != DS_OK)
             return rc;
         in->dy_a_valid = 1;
     }
     if (in->fixed_step > 0) { /* real-time mode: one attempt, no error control */
-        const double h = fmin(in->fixed_step, theta1 - in->theta);
+        const double h = fmin(in->fixed_step, x1 - in->x);
         memcpy(in->y_try, in->y, bytes);
-        int st = gsl_odeiv2_step_apply(in->driver->s, in->theta, h, in->y_try, in->yerr,
-                                       in->dy_a, in->dy_b, &in->gsys);
+        int st = gsl_odeiv2_step_apply(in->driver->s, in->x, h, in->y_try, in->yerr, in->dy_a,
+                                       in->dy_b, &in->gsys);
         if (st != GSL_SUCCESS)
             return map_gsl(in, st, err);
         memcpy(in->y_a, in->y, bytes);
-        in->theta_a = in->theta;
+        in->x_a = in->x;
         swap(&in->y, &in->y_try);
-        in->theta = h >= theta1 - in->theta ? theta1 : in->theta + h;
+        in->x = h >= x1 - in->x ? x1 : in->x + h;
         in->dy_b_valid = 1;
         return DS_OK;
     }
@@ -399,13 +408,13 @@ static int own_step(ds_integrator *in, double theta1, ds_error *err)
     double h = guess;
     for (;;) {
         int final = 0;
-        if (h >= theta1 - in->theta) {
-            h = theta1 - in->theta;
+        if (h >= x1 - in->x) {
+            h = x1 - in->x;
             final = 1;
         }
         memcpy(in->y_try, in->y, bytes);
-        int st = gsl_odeiv2_step_apply(in->driver->s, in->theta, h, in->y_try, in->yerr,
-                                       in->dy_a, in->dy_b, &in->gsys);
+        int st = gsl_odeiv2_step_apply(in->driver->s, in->x, h, in->y_try, in->yerr, in->dy_a,
+                                       in->dy_b, &in->gsys);
         if (st == GSL_EBADFUNC)
             return map_gsl(in, st, err);
         if (st != GSL_SUCCESS) { /* a trial stage out of range: a smaller step */
@@ -424,9 +433,9 @@ static int own_step(ds_integrator *in, double theta1, ds_error *err)
             continue;
         }
         memcpy(in->y_a, in->y, bytes);
-        in->theta_a = in->theta;
+        in->x_a = in->x;
         swap(&in->y, &in->y_try);
-        in->theta = final ? theta1 : in->theta + h;
+        in->x = final ? x1 : in->x + h;
         in->dy_b_valid = 1;
         /* A step cut short by its end point says nothing about the step
          * the solution allows: keep the earlier guess if it was larger. */
@@ -438,22 +447,22 @@ static int own_step(ds_integrator *in, double theta1, ds_error *err)
 /* One accepted step through gsl's evolve (multistep methods), the state
  * restored on failure because one gsl failure path leaves the rejected
  * state in y; the end derivative is computed when the dense output needs it. */
-static int evolve_step(ds_integrator *in, double theta1, ds_error *err)
+static int evolve_step(ds_integrator *in, double x1, ds_error *err)
 {
     const size_t bytes = (size_t)in->sys->n * sizeof *in->y;
     if (!in->dy_a_valid) {
-        int rc = rhs_at(in, in->theta, in->y, in->dy_a, err);
+        int rc = rhs_at(in, in->x, in->y, in->dy_a, err);
         if (rc != DS_OK)
             return rc;
         in->dy_a_valid = 1;
     }
-    double theta_save = in->theta;
+    double x_save = in->x;
     memcpy(in->y_save, in->y, bytes);
     double h = fmin(in->h, in->max_step);
     int status = gsl_odeiv2_evolve_apply(in->driver->e, in->driver->c, in->driver->s, &in->gsys,
-                                         &in->theta, theta1, &h, in->y);
+                                         &in->x, x1, &h, in->y);
     if (status != GSL_SUCCESS) {
-        in->theta = theta_save;
+        in->x = x_save;
         memcpy(in->y, in->y_save, bytes);
         reset(in);
         return map_gsl(in, status, err);
@@ -461,19 +470,19 @@ static int evolve_step(ds_integrator *in, double theta1, ds_error *err)
     if (h > 0)
         in->h = h;
     memcpy(in->y_a, in->y_save, bytes);
-    in->theta_a = theta_save;
-    int rc = rhs_at(in, in->theta, in->y, in->dy_b, err);
+    in->x_a = x_save;
+    int rc = rhs_at(in, in->x, in->y, in->dy_b, err);
     if (rc != DS_OK)
         return rc;
     in->dy_b_valid = 0;
     return DS_OK;
 }
 
-/* One accepted step toward theta1; afterwards (theta_a, y_a, dy_a) and
- * (theta, y, dy_b) describe it. */
-static int step_to(ds_integrator *in, double theta1, ds_error *err)
+/* One accepted step toward x1; afterwards (x_a, y_a, dy_a) and
+ * (x, y, dy_b) describe it. */
+static int step_to(ds_integrator *in, double x1, ds_error *err)
 {
-    return in->own_loop ? own_step(in, theta1, err) : evolve_step(in, theta1, err);
+    return in->own_loop ? own_step(in, x1, err) : evolve_step(in, x1, err);
 }
 
 /* The next step's start derivative: after a step dy_b, else dy_a. */
@@ -485,38 +494,42 @@ static void promote_end_derivative(ds_integrator *in)
     in->dy_a_valid = 1;
 }
 
-/* Cubic Hermite interpolant of the last step at theta: state and derivative. */
-static void dense(const ds_integrator *in, double theta, double *y, double *dy)
+/* Cubic Hermite interpolant of the last step at x: state and derivative. */
+static void dense(const ds_integrator *in, double x, double *y, double *dy)
 {
     const int n = in->sys->n;
-    ds_hermite(in->theta_a, in->theta, in->y_a, in->dy_a, in->y, in->dy_b, n, theta, y);
-    const double h = in->theta - in->theta_a;
-    const double u = h > 0 ? (theta - in->theta_a) / h : 1.0;
+    ds_hermite(in->x_a, in->x, in->y_a, in->dy_a, in->y, in->dy_b, n, x, y);
+    const double h = in->x - in->x_a;
+    const double u = h > 0 ? (x - in->x_a) / h : 1.0;
     if (dy == NULL)
         return;
-    /* d/dtheta of the basis */
+    /* d/dx of the basis */
     const double d00 = 6 * u * (u - 1) / h, d10 = (1 - u) * (1 - 3 * u);
     const double d01 = -d00, d11 = u * (3 * u - 2);
     for (int i = 0; i < n; i++)
         dy[i] = d00 * in->y_a[i] + d10 * in->dy_a[i] + d01 * in->y[i] + d11 * in->dy_b[i];
 }
 
-void ds_integrator_set_state(ds_integrator *in, double theta, const double *y, double h)
+void ds_integrator_set_state(ds_integrator *in, double x, const double *y, double h,
+                             double theta_hi)
 {
-    in->theta = theta;
-    in->sampled_to = theta;
+    in->x = x;
     memcpy(in->y, y, (size_t)in->sys->n * sizeof *in->y);
+    in->theta_hi = theta_hi;
+    in->sampled_to = in->y[DS_SYS_THETA];
     in->h = h;
     reset(in);
-    state_events(in, in->theta, in->y, in->g_prev);
+    state_events(in, in->x, in->y, in->g_prev);
 }
 
 int ds_integrator_start(ds_integrator *in, double theta0, ds_error *err)
 {
-    in->theta = theta0;
+    in->x = theta0;
     in->sampled_to = theta0;
+    in->theta_hi = theta0;
     in->steps = 0;
-    in->y[0] = 0.0;
+    in->y[DS_SYS_TIME] = 0.0;
+    in->y[DS_SYS_THETA] = theta0;
     ds_signals s;
     ds_system_signals(in->sys, theta0, in->y, &s);
     for (int i = 0; i < in->sys->count; i++) {
@@ -574,22 +587,45 @@ static double unit_root(ds_integrator *in, unit_fn f, void *ctx, double f_lo, do
     return b.hi; /* the first point at or past the root */
 }
 
-static double time_on_step(ds_integrator *in, double u, void *ctx)
+/* One state (k) of the last step's interpolant at x. */
+static double dense1(const ds_integrator *in, double x, int k)
 {
-    const double theta = in->theta_a + u * (in->theta - in->theta_a);
-    dense(in, theta, in->y_s, NULL);
-    return in->y_s[0] - *(const double *)ctx;
+    const double h = in->x - in->x_a;
+    const double u = h > 0 ? (x - in->x_a) / h : 1.0;
+    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
+    const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+    return h00 * in->y_a[k] + h10 * h * in->dy_a[k] + h01 * in->y[k] + h11 * h * in->dy_b[k];
+}
+
+/* A level of one state on the step: state k minus level. */
+typedef struct level {
+    int k;
+    double value;
+} level;
+
+static double level_on_step(ds_integrator *in, double u, void *ctx)
+{
+    const level *l = ctx;
+    return dense1(in, in->x_a + u * (in->x - in->x_a), l->k) - l->value;
 }
 
 static double event_on_step(ds_integrator *in, double u, void *ctx)
 {
     const int i = *(const int *)ctx;
-    const double theta = in->theta_a + u * (in->theta - in->theta_a);
-    dense(in, theta, in->y_s, NULL);
+    const double x = in->x_a + u * (in->x - in->x_a);
+    dense(in, x, in->y_s, NULL);
     const ds_system_entry *e = &in->sys->entries[i];
     ds_signals s;
-    ds_system_signals(in->sys, theta, in->y_s, &s);
+    ds_system_signals(in->sys, x, in->y_s, &s);
     return e->ops->state_event(e->self, &s, in->y_s + e->offset);
+}
+
+/* Where on the last step (u in [0, 1]) state k first rises to value
+ * (y_a[k] < value <= y[k]). */
+static double level_root(ds_integrator *in, int k, double value)
+{
+    level l = {k, value};
+    return unit_root(in, level_on_step, &l, in->y_a[k] - value, in->y[k] - value);
 }
 
 static int emit_samples(ds_integrator *in);
@@ -599,18 +635,18 @@ static int accept(ds_integrator *in, ds_error *err);
 static void save_origin(ds_integrator *in)
 {
     const size_t bytes = (size_t)in->sys->n * sizeof *in->y;
-    in->theta_o = in->theta_a;
+    in->x_o = in->x_a;
     memcpy(in->y_o, in->y_a, bytes);
     memcpy(in->dy_o, in->dy_a, bytes);
 }
 
-/* Re-integrate from the origin exactly to theta1 (inside the step that
+/* Re-integrate from the origin exactly to x1 (inside the step that
  * was taken from it); a step the error control cuts short on the way is
  * accepted like any other (samples, accept_step). */
-static int redo_to(ds_integrator *in, double theta1, ds_error *err)
+static int redo_to(ds_integrator *in, double x1, ds_error *err)
 {
     const size_t bytes = (size_t)in->sys->n * sizeof *in->y;
-    in->theta = in->theta_o;
+    in->x = in->x_o;
     memcpy(in->y, in->y_o, bytes);
     memcpy(in->dy_a, in->dy_o, bytes);
     if (!in->own_loop) /* a multistep method's history belongs to the undone step */
@@ -619,9 +655,9 @@ static int redo_to(ds_integrator *in, double theta1, ds_error *err)
     in->dy_a_valid = 1;
     const double h_keep = in->h;
     int rc = DS_OK;
-    while (rc == DS_OK && in->theta < theta1) {
-        rc = step_to(in, theta1, err);
-        if (rc == DS_OK && in->theta < theta1) {
+    while (rc == DS_OK && in->x < x1) {
+        rc = step_to(in, x1, err);
+        if (rc == DS_OK && in->x < x1) {
             rc = emit_samples(in);
             if (rc == DS_OK)
                 rc = accept(in, err);
@@ -637,7 +673,7 @@ static int redo_to(ds_integrator *in, double theta1, ds_error *err)
  * the step (the first from the interpolant's root). */
 static int locate_event(ds_integrator *in, int i, double u, ds_error *err)
 {
-    bracket b = {in->theta_a, in->theta, in->g_prev[i], in->g[i], 0};
+    bracket b = {in->x_a, in->x, in->g_prev[i], in->g[i], 0};
     double tm = b.lo + u * (b.hi - b.lo);
     save_origin(in);
     /* the real-time mode lands once, on the interpolant's root */
@@ -646,7 +682,7 @@ static int locate_event(ds_integrator *in, int i, double u, ds_error *err)
         int rc = redo_to(in, tm, err);
         if (rc != DS_OK)
             return rc;
-        state_events(in, in->theta, in->y, in->g);
+        state_events(in, in->x, in->y, in->g);
         double gm = in->g[i];
         if (fabs(gm) < 1e-9 || b.hi - b.lo < 1e-12)
             return DS_OK;
@@ -655,18 +691,32 @@ static int locate_event(ds_integrator *in, int i, double u, ds_error *err)
     return DS_OK;
 }
 
-/* Dense output for samples in (theta_a, theta]: state and derivative from
- * the step's interpolant, no extra evaluation. */
+/* Dense output for the samples the crank angle passed in this step beyond
+ * the last one emitted: state and derivative from the step's interpolant,
+ * no extra evaluation.  Running, the angle is x plus a constant (its
+ * chord is exact); slow, a sample's x is the root of the angle's
+ * interpolant. */
 static int emit_samples(ds_integrator *in)
 {
     if (in->hook.sample == NULL)
         return DS_OK;
+    const double th_a = in->y_a[DS_SYS_THETA], th_b = in->y[DS_SYS_THETA];
     /* Samples within 1e-9 rad past the step end belong to this step. */
-    const double reach = in->theta + 1e-9;
-    double ts = in->hook.next_sample(in->hook.user, fmax(in->theta_a, in->sampled_to));
-    in->sampled_to = fmax(in->sampled_to, in->theta);
+    const double reach = th_b + 1e-9;
+    const int slow = ds_system_slow(in->sys);
+    double ts = in->hook.next_sample(in->hook.user, fmax(th_a, in->sampled_to));
+    in->sampled_to = fmax(in->sampled_to, th_b);
     for (; ts <= reach; ts = in->hook.next_sample(in->hook.user, ts)) {
-        dense(in, fmin(ts, in->theta), in->y_s, in->dy_s);
+        double xs = in->x;
+        if (ts < th_b && th_b > th_a) {
+            if (!slow)
+                xs = in->x_a + (ts - th_a) * ((in->x - in->x_a) / (th_b - th_a));
+            else if (ts > th_a)
+                xs = in->x_a + level_root(in, DS_SYS_THETA, ts) * (in->x - in->x_a);
+            else
+                xs = in->x_a;
+        }
+        dense(in, fmin(xs, in->x), in->y_s, in->dy_s);
         int rc = in->hook.sample(in->hook.user, ts, in->y_s, in->dy_s);
         if (rc != DS_OK)
             return rc; /* the hook's owner has said why in err */
@@ -681,7 +731,7 @@ static int accept(ds_integrator *in, ds_error *err)
 {
     ds_system *sys = in->sys;
     ds_signals s;
-    ds_system_signals(sys, in->theta, in->y, &s);
+    ds_system_signals(sys, in->x, in->y, &s);
     for (int i = 0; i < sys->count; i++) {
         ds_system_entry *e = &sys->entries[i];
         if (e->ops->prepare != NULL)
@@ -691,8 +741,14 @@ static int accept(ds_integrator *in, ds_error *err)
         ds_system_entry *e = &sys->entries[i];
         if (e->ops->accept_step == NULL)
             continue;
-        const ds_step st = {in->theta_a,          in->theta,         in->y_a + e->offset,
-                            in->dy_a + e->offset, in->y + e->offset, in->dy_b + e->offset};
+        const ds_step st = {in->x_a,
+                            in->x,
+                            in->y_a + e->offset,
+                            in->dy_a + e->offset,
+                            in->y + e->offset,
+                            in->dy_b + e->offset,
+                            in->y_a[DS_SYS_THETA],
+                            in->y[DS_SYS_THETA]};
         s.step = &st;
         int r = e->ops->accept_step(e->self, &s, in->y + e->offset);
         if (r != DS_OK)
@@ -701,15 +757,19 @@ static int accept(ds_integrator *in, ds_error *err)
     return DS_OK;
 }
 
-/* Where the time reaches t_end inside a step that would end at theta + h:
- * dt/dtheta = 1/omega with omega's slope, solved for the angle. */
-static double time_target_angle(const ds_integrator *in, double t_end)
+/* The x at which the time reaches t_end: slow, exact (dt/dx is
+ * constant); running, from dt/dtheta = 1/omega with omega's slope. */
+static double x_of_time(const ds_integrator *in, double t_end)
 {
     const ds_system *sys = in->sys;
+    const double dt = t_end - in->y[DS_SYS_TIME];
+    if (!(dt > 0))
+        return in->x;
+    if (ds_system_slow(sys))
+        return in->x + dt * DS_SLOW_OMEGA;
     const double w = sys->omega_index > 0 ? in->y[sys->omega_index] : sys->omega;
-    const double dt = t_end - in->y[0];
-    if (!(w > 0) || !(dt > 0))
-        return in->theta;
+    if (!(w > 0))
+        return in->x;
     double dtheta = w * dt;
     const double *dy = in->dy_b_valid ? in->dy_b : in->dy_a_valid ? in->dy_a : NULL;
     if (dy != NULL && sys->omega_index > 0) {
@@ -720,7 +780,35 @@ static double time_target_angle(const ds_integrator *in, double t_end)
         if (fp > 0)
             dtheta -= f / fp;
     }
-    return in->theta + dtheta;
+    return in->x + dtheta;
+}
+
+/* The x at which the crank angle reaches theta_t: running, exact
+ * (dtheta/dx = 1); slow, an estimate from the present speed (INFINITY at
+ * rest or turning backward), the crossing being located after the step. */
+static double x_of_angle(const ds_integrator *in, double theta_t)
+{
+    const double d = theta_t - in->y[DS_SYS_THETA];
+    if (!ds_system_slow(in->sys))
+        return in->x + d;
+    const ds_system *sys = in->sys;
+    const double w = sys->omega_index > 0 ? in->y[sys->omega_index] : sys->omega;
+    return w > 0 ? in->x + d * (DS_SLOW_OMEGA / w) : INFINITY;
+}
+
+/* The next fixed event of any component after the watermark. */
+static double next_fixed_event(const ds_integrator *in)
+{
+    const ds_system *sys = in->sys;
+    double target = INFINITY;
+    for (int i = 0; i < sys->count; i++) {
+        const ds_system_entry *en = &sys->entries[i];
+        double ev =
+            en->ops->next_event ? en->ops->next_event(en->self, in->theta_hi) : INFINITY;
+        if (ev < target)
+            target = ev;
+    }
+    return target;
 }
 
 int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_error *err)
@@ -728,34 +816,31 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
     ds_system *sys = in->sys;
     double *g = in->g;
     int rc = DS_OK;
-    const double eps = 1e-12;
-    int time_reached = 0;
+    int done = 0;
     int aims = 0; /* steps aimed at the time target */
     const long step_limit = in->steps + DS_INTEGRATOR_MAX_STEPS;
     /* Time targets closer than this are landed on by setting the time
      * state [s]: far below the integration error of the time. */
     const double t_snap = 1e-10;
-    if (isfinite(t_end) && fabs(in->y[0] - t_end) <= t_snap) {
-        in->y[0] = t_end;
+    if (isfinite(t_end) && fabs(in->y[DS_SYS_TIME] - t_end) <= t_snap) {
+        in->y[DS_SYS_TIME] = t_end;
         return DS_OK;
     }
-    while (rc == DS_OK && !time_reached && in->theta < theta_end - eps) {
-        /* The next fixed event of any component. */
-        double target = theta_end;
-        for (int i = 0; i < sys->count; i++) {
-            const ds_system_entry *en = &sys->entries[i];
-            double ev =
-                en->ops->next_event ? en->ops->next_event(en->self, in->theta) : INFINITY;
-            if (ev < target)
-                target = ev;
-        }
-        while (rc == DS_OK && in->theta < target - eps) {
+    /* An angle within this of its target has reached it [rad]. */
+    const double a_eps = 1e-12 * (1.0 + fabs(theta_end < INFINITY ? theta_end : in->theta_hi));
+    if (in->y[DS_SYS_THETA] >= theta_end - a_eps)
+        return DS_OK;
+    while (rc == DS_OK && !done) {
+        /* The next crank angle to land on: a fixed event or the end. */
+        const double target = fmin(next_fixed_event(in), theta_end);
+        int angle_reached = 0;
+        while (rc == DS_OK && !angle_reached && !done) {
             if (in->interrupt != NULL &&
                 atomic_exchange_explicit(in->interrupt, 0, memory_order_acq_rel)) {
                 rc = ds_fail(err, DS_ERR_INTERRUPTED,
                              "interrupted at crank angle %.3f deg, time %.9g s: the state is "
                              "that of the last accepted step",
-                             in->theta * 180.0 / M_PI, in->y[0]);
+                             in->y[DS_SYS_THETA] * 180.0 / M_PI, in->y[DS_SYS_TIME]);
                 break;
             }
             if (in->steps >= step_limit) {
@@ -763,17 +848,18 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
                     err, DS_ERR_SOLVER,
                     "step limit of %ld steps in one call reached at crank angle %.3f deg "
                     "(stepper %s): the problem is too stiff for it",
-                    (long)DS_INTEGRATOR_MAX_STEPS, in->theta * 180.0 / M_PI, in->type->name);
+                    (long)DS_INTEGRATOR_MAX_STEPS, in->y[DS_SYS_THETA] * 180.0 / M_PI,
+                    in->type->name);
                 break;
             }
-            /* Aim the step at the angle where the time target falls, when
-             * it is within reach. */
-            double end = fmin(target, in->theta + in->max_step);
+            /* Aim the step at the angle target, and at the time target
+             * when it is within reach. */
+            double end = fmin(x_of_angle(in, target), in->x + in->max_step);
             int aimed = 0;
             if (isfinite(t_end)) {
-                double at = time_target_angle(in, t_end);
-                if (at < in->theta + fmin(in->h, in->max_step) && at < end) {
-                    end = fmax(at, in->theta + 1e-12);
+                double at = x_of_time(in, t_end);
+                if (at < in->x + fmin(in->h, in->max_step) && at < end) {
+                    end = fmax(at, in->x + 1e-12);
                     aimed = 1;
                 }
             }
@@ -783,10 +869,11 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
                 break;
             in->steps++;
             /* Roots inside the step, earliest first: state events (g rising
-             * through zero) and the time target, each on the interpolant. */
-            state_events(in, in->theta, in->y, g);
+             * through zero), the time target and the angle target, each on
+             * the interpolant. */
+            state_events(in, in->x, in->y, g);
             double first = INFINITY;
-            int fired = -1; /* state event, or -2: the time target */
+            int fired = -1; /* state event, -2: the time target, -3: the angle */
             for (int i = 0; i < sys->count; i++)
                 if (!isnan(in->g_prev[i]) && !isnan(g[i]) && in->g_prev[i] < 0 && g[i] >= 0) {
                     double u = unit_root(in, event_on_step, &i, in->g_prev[i], g[i]);
@@ -798,30 +885,49 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
             /* The real-time mode takes at most two aimed steps: the second
              * lands within its prediction's error (far below 1e-10 s). */
             const int last_aim = in->fixed_step > 0 && aims >= 2;
-            if (isfinite(t_end) && (in->y[0] >= t_end - t_snap || last_aim)) {
-                double u = in->y[0] <= t_end + t_snap || !(in->y_a[0] < t_end)
+            const double t_a = in->y_a[DS_SYS_TIME], t_b = in->y[DS_SYS_TIME];
+            if (isfinite(t_end) && (t_b >= t_end - t_snap || last_aim)) {
+                double u = t_b <= t_end + t_snap || !(t_a < t_end)
                                ? 1.0
-                               : unit_root(in, time_on_step, &t_end, in->y_a[0] - t_end,
-                                           in->y[0] - t_end);
+                               : level_root(in, DS_SYS_TIME, t_end);
                 if (u <= first) {
                     first = u;
                     fired = -2;
                 }
             }
+            const double th_a = in->y_a[DS_SYS_THETA], th_b = in->y[DS_SYS_THETA];
+            if (isfinite(target) && th_b >= target - a_eps) {
+                double u = th_b <= target + a_eps || !(th_a < target)
+                               ? 1.0
+                               : level_root(in, DS_SYS_THETA, target);
+                if (u < first) {
+                    first = u;
+                    fired = -3;
+                }
+            }
             if (fired >= 0) {
                 rc = locate_event(in, fired, first, err);
-            } else if (fired == -2) {
+            } else if (fired <= -2) {
                 if (first < 1.0) {
                     save_origin(in);
-                    rc = redo_to(in, in->theta_a + first * (in->theta - in->theta_a), err);
+                    rc = redo_to(in, in->x_a + first * (in->x - in->x_a), err);
                 }
-                if (rc == DS_OK) {
-                    in->y[0] = t_end; /* within t_snap, or the interpolant's root */
-                    time_reached = 1;
+                if (rc == DS_OK && fired == -2) {
+                    in->y[DS_SYS_TIME] = t_end; /* within t_snap, or the interpolant's root */
+                    done = 1;
+                    /* an angle target met at the same point is reached too */
+                    if (isfinite(target) && in->y[DS_SYS_THETA] >= target - a_eps) {
+                        in->y[DS_SYS_THETA] = target;
+                        angle_reached = 1;
+                    }
+                } else if (rc == DS_OK) {
+                    in->y[DS_SYS_THETA] = target;
+                    angle_reached = 1;
                 }
             }
             if (rc == DS_OK)
                 rc = emit_samples(in);
+            in->theta_hi = fmax(in->theta_hi, in->y[DS_SYS_THETA]);
             if (rc == DS_OK)
                 rc = accept(in, err);
             if (rc != DS_OK)
@@ -830,15 +936,27 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
                 rc = handle_events(in, fired, err);
                 continue;
             }
-            state_events(in, in->theta, in->y, in->g_prev);
-            if (time_reached) {
-                in->dy_b_valid = 0; /* the time state was set */
+            state_events(in, in->x, in->y, in->g_prev);
+            if (done || angle_reached) {
+                in->dy_b_valid = 0; /* a state was set */
+                break;
+            }
+            /* At rest without a time target the angle cannot advance. */
+            if (!isfinite(t_end) && th_b == th_a && in->dy_b[DS_SYS_THETA] == 0.0) {
+                rc = ds_fail(err, DS_ERR_STALL,
+                             "the engine is at rest at crank angle %.3f deg, t = %.9g s: an "
+                             "advance by crank angle cannot end (advance by time, or turn "
+                             "the starter on)",
+                             th_b * 180.0 / M_PI, in->y[DS_SYS_TIME]);
                 break;
             }
             promote_end_derivative(in);
         }
-        if (rc == DS_OK && !time_reached && in->theta >= target - eps)
+        if (rc == DS_OK && angle_reached) {
             rc = handle_events(in, -1, err);
+            if (target >= theta_end - a_eps)
+                done = 1;
+        }
     }
     return rc;
 }

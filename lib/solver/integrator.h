@@ -1,7 +1,9 @@
-/* Drives a ds_system with a GSL stepper: steps to each known event,
- * resets the stepper after every discrete change, locates state events
- * (ignition) by re-integration, and restores the last good state on any
- * failure.  GSL stays behind this interface. */
+/* Drives a ds_system with a GSL stepper over its independent variable x
+ * (solver/system.h): steps to each fixed crank-angle event and time
+ * target, resets the stepper after every discrete change, locates state
+ * events (ignition, the speed's mode changes) on the interpolant and by
+ * re-integration, and restores the last good state on any failure.  GSL
+ * stays behind this interface. */
 #ifndef DS_SOLVER_INTEGRATOR_H
 #define DS_SOLVER_INTEGRATOR_H
 
@@ -36,19 +38,23 @@ int ds_integrator_new(ds_integrator **out, ds_system *sys, const ds_integrator_s
                       ds_error *err);
 void ds_integrator_free(ds_integrator *in);
 
-/* Sets theta and asks every component for its initial state. */
+/* Sets x and the crank angle to theta0 and asks every component for its
+ * initial state. */
 int ds_integrator_start(ds_integrator *in, double theta0, ds_error *err);
 
-/* Integrates to theta_end, or until the time y[0] reaches t_end (INFINITY:
- * no time limit), whichever comes first, handling events.  On failure the
- * state of the last good step is kept and err says what happened. */
+/* Integrates until the crank angle reaches theta_end (INFINITY: no angle
+ * limit), or the time reaches t_end (INFINITY: no time limit), whichever
+ * comes first, handling events.  At rest without a time limit it returns
+ * DS_ERR_STALL.  On failure the state of the last good step is kept and
+ * err says what happened. */
 int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_error *err);
 
-/* Dense output: next_sample(user, theta) gives the next sample angle
+/* Dense output: next_sample(user, theta) gives the next sample crank angle
  * strictly after theta (or INFINITY); sample(user, theta, y, dy) is called
- * at each with the state and its derivative interpolated by cubic Hermite
- * within the step (no evaluation of the system).  A nonzero return from
- * sample stops the run with that status. */
+ * at each, the first time the crank angle passes it, with the state and its
+ * derivative (d/dx) interpolated by cubic Hermite within the step (no
+ * evaluation of the system).  A nonzero return from sample stops the run
+ * with that status. */
 typedef struct ds_sample_hook {
     double (*next_sample)(void *user, double theta);
     int (*sample)(void *user, double theta, const double *y, const double *dy);
@@ -61,16 +67,22 @@ void ds_integrator_set_sample_hook(ds_integrator *in, const ds_sample_hook *hook
 void ds_integrator_set_interrupt(ds_integrator *in, atomic_int *flag);
 
 /* The step-size guess [rad] for the next step, and setting the whole
- * integration state at once (snapshot restore): theta, y (copied), h; the
- * stepper is reset and the state-event values recomputed. */
+ * integration state at once (snapshot restore): x, y (copied), h and the
+ * crank-angle watermark; the stepper is reset and the state-event values
+ * recomputed. */
 double ds_integrator_step_guess(const ds_integrator *in);
-void ds_integrator_set_state(ds_integrator *in, double theta, const double *y, double h);
+void ds_integrator_set_state(ds_integrator *in, double x, const double *y, double h,
+                             double theta_hi);
 
 /* Discards stepper history (after the caller changed inputs between calls). */
 void ds_integrator_reset(ds_integrator *in);
 long ds_integrator_events(const ds_integrator *in);
 
+/* The crank angle (state 1), the independent variable x, and the highest
+ * crank angle reached (the events' watermark) [rad]. */
 double ds_integrator_theta(const ds_integrator *in);
+double ds_integrator_x(const ds_integrator *in);
+double ds_integrator_theta_hi(const ds_integrator *in);
 const double *ds_integrator_state(const ds_integrator *in);
 double *ds_integrator_state_mut(ds_integrator *in);
 long ds_integrator_steps(const ds_integrator *in);

@@ -33,7 +33,7 @@ int ds_system_add(ds_system *sys, const ds_component_ops *ops, void *self)
 
 int ds_system_finalize(ds_system *sys)
 {
-    int n = 1;
+    int n = DS_SYS_STATES;
     for (int i = 0; i < sys->count; i++) {
         ds_system_entry *e = &sys->entries[i];
         e->offset = n;
@@ -46,7 +46,8 @@ int ds_system_finalize(ds_system *sys)
         return ds_fail(&sys->err, DS_ERR_NOMEM, "out of memory for %d states", n);
     sys->n = n;
     /* Time: one cycle at the prescribed speed is its natural scale. */
-    sys->scale[0] = sys->omega > 0 ? 4.0 * M_PI / sys->omega : 1.0;
+    sys->scale[DS_SYS_TIME] = sys->omega > 0 ? 4.0 * M_PI / sys->omega : 1.0;
+    sys->scale[DS_SYS_THETA] = 4.0 * M_PI;
     for (int i = 0; i < sys->count; i++) {
         ds_system_entry *e = &sys->entries[i];
         e->ops->state_scale(e->self, sys->scale + e->offset);
@@ -84,7 +85,7 @@ int ds_system_check_finite(ds_system *sys, const double *dy)
 {
     for (int i = 0; i < sys->n; i++)
         if (!isfinite(dy[i])) {
-            sys->fail_entry = -1; /* state 0 is the time */
+            sys->fail_entry = -1; /* states 0 and 1: time and angle */
             for (int k = 0; k < sys->count; k++)
                 if (i >= sys->entries[k].offset &&
                     i < sys->entries[k].offset + sys->entries[k].size)
@@ -95,11 +96,19 @@ int ds_system_check_finite(ds_system *sys, const double *dy)
     return 0;
 }
 
-void ds_system_signals(const ds_system *sys, double theta, const double *y, ds_signals *s)
+void ds_system_signals(const ds_system *sys, double x, const double *y, ds_signals *s)
 {
-    s->theta = theta;
-    s->time = y[0];
+    (void)x;
+    s->theta = y[DS_SYS_THETA];
+    s->time = y[DS_SYS_TIME];
     s->omega = sys->omega_index > 0 ? y[sys->omega_index] : sys->omega;
+    if (ds_system_slow(sys)) {
+        s->dt_dx = 1.0 / DS_SLOW_OMEGA;
+        s->dtheta_dx = s->omega / DS_SLOW_OMEGA;
+    } else {
+        s->dt_dx = 1.0 / s->omega;
+        s->dtheta_dx = 1.0;
+    }
     s->alpha = sys->alpha;
     s->range = NULL;
     s->step = NULL;
@@ -107,21 +116,25 @@ void ds_system_signals(const ds_system *sys, double theta, const double *y, ds_s
     s->fired = NULL;
 }
 
-int ds_system_rhs(ds_system *sys, double theta, const double *y, double *dy)
+int ds_system_rhs(ds_system *sys, double x, const double *y, double *dy)
 {
     ds_signals s;
-    ds_system_signals(sys, theta, y, &s);
+    ds_system_signals(sys, x, y, &s);
     sys->rhs_evals++;
     s.range = &sys->range;
     sys->range.quantity = NULL;
-    s.sin_theta = sin(theta);
-    s.cos_theta = cos(theta);
+    s.sin_theta = sin(s.theta);
+    s.cos_theta = cos(s.theta);
     s.trig_valid = 1;
-    if (!(s.omega > 0.0)) {
+    /* On the crank angle the speed must stay positive (a trial stage that
+     * overshoots asks for a smaller step; the slow mode takes over below
+     * DS_SLOW_OMEGA). */
+    if (!ds_system_slow(sys) && !(s.omega > 0.0)) {
         sys->fail_entry = -1;
         return ds_out_of_range(&s, "crankshaft speed", "rad/s", s.omega, 0.0, INFINITY);
     }
-    dy[0] = 1.0 / s.omega;
+    dy[DS_SYS_TIME] = s.dt_dx;
+    dy[DS_SYS_THETA] = s.dtheta_dx;
     for (int i = 0; i < sys->count; i++) {
         const ds_system_entry *e = &sys->entries[i];
         if (e->ops->prepare != NULL)

@@ -1,7 +1,16 @@
 /* The assembled system: every component's states in one vector and one
- * derivative function, with the reference crank angle as the independent
- * variable.  State 0 is the time [s] (dt/dtheta = 1/omega); each
- * component owns a contiguous slice after it. */
+ * derivative function of an independent variable x [rad].  State 0 is the
+ * time t [s], state 1 the reference crank angle theta [rad]; each
+ * component owns a contiguous slice after them.
+ *
+ * Running (omega >= DS_SLOW_OMEGA), x is the crank angle itself:
+ * dtheta/dx = 1, dt/dx = 1/omega, exactly the paper's crank-angle
+ * formulation.  Slow (below it, at rest, turning backward) x is the time
+ * scaled by DS_SLOW_OMEGA: dt/dx = 1/DS_SLOW_OMEGA, dtheta/dx =
+ * omega/DS_SLOW_OMEGA, so nothing divides by omega and the speed may pass
+ * through zero.  Which one holds is the crankshaft's discrete mode
+ * (*slow); it changes only at a located state event, so that the rates'
+ * kink lies on a step boundary. */
 #ifndef DS_SOLVER_SYSTEM_H
 #define DS_SOLVER_SYSTEM_H
 
@@ -23,6 +32,7 @@ typedef struct ds_system {
     double omega;    /* prescribed crankshaft speed [rad/s], when omega_index is 0 */
     int omega_index; /* state holding the crankshaft speed, 0 = prescribed */
     double alpha;    /* crankshaft acceleration of the last evaluation [rad/s^2] */
+    const int *slow; /* 1: x is the scaled time (NULL: always the crank angle) */
     long rhs_evals;
     ds_error err;
     /* The last failing evaluation: which entry (-1: the system itself)
@@ -42,8 +52,17 @@ int ds_system_add(ds_system *sys, const ds_component_ops *ops, void *self);
 /* Computes offsets and scales once all components are added. */
 int ds_system_finalize(ds_system *sys);
 
-/* Fills the signals for state y at theta (alpha: of the last evaluation). */
-void ds_system_signals(const ds_system *sys, double theta, const double *y, ds_signals *s);
+/* First component state: 0 time, 1 crank angle. */
+enum { DS_SYS_TIME = 0, DS_SYS_THETA = 1, DS_SYS_STATES = 2 };
+
+/* 1 when the system runs on the scaled time (slow mode). */
+static inline int ds_system_slow(const ds_system *sys)
+{
+    return sys->slow != NULL && *sys->slow;
+}
+
+/* Fills the signals for state y at x (alpha: of the last evaluation). */
+void ds_system_signals(const ds_system *sys, double x, const double *y, ds_signals *s);
 
 /* 0 if every derivative in dy is finite; otherwise DS_RHS_FATAL with the
  * failure recorded (which entry's state, the value) for
@@ -51,6 +70,6 @@ void ds_system_signals(const ds_system *sys, double theta, const double *y, ds_s
 int ds_system_check_finite(ds_system *sys, const double *dy);
 
 /* The derivative function: 0, DS_RHS_RETRY or DS_RHS_FATAL. */
-int ds_system_rhs(ds_system *sys, double theta, const double *y, double *dy);
+int ds_system_rhs(ds_system *sys, double x, const double *y, double *dy);
 
 #endif

@@ -161,6 +161,9 @@ _FUNCTIONS = {
     "ds_drivetrain_set_load_schedule": (c_int, [_vp, c_int, _pd, _pd]),
     "ds_drivetrain_set_load_callback": (c_int, [_vp, LOAD_FN, _vp]),
     "ds_drivetrain_load_torque": (c_int, [_vp, _d, _d, _pd]),
+    "ds_drivetrain_set_starter": (c_int, [_vp, c_int, _pd, _pd]),
+    "ds_drivetrain_set_starter_on": (c_int, [_vp, c_int]),
+    "ds_drivetrain_starter_torque": (c_int, [_vp, _d, _pd]),
     "ds_drivetrain_last_error": (c_char_p, [_vp]),
     # governor.h
     "ds_governor_new": (c_int, [_pvp, _vp]),

@@ -493,6 +493,25 @@ class Drivetrain(_Handle):
         return self._get(lib().ds_drivetrain_load_torque, _real(omega, "omega"),
                          _real(time, "time"))
 
+    def set_starter(self, speed_rpm, torque):
+        """Starter torque at the crankshaft [N m] against crankshaft speed
+        [rpm], linear between points; the last point is the free speed, with
+        torque 0."""
+        w, n = _doubles(speed_rpm, "speed_rpm")
+        q, m = _doubles(torque, "torque")
+        if n != m:
+            raise ValueError("speed_rpm and torque must have the same length")
+        self._check(lib().ds_drivetrain_set_starter(self._h(), n, w, q))
+
+    def set_starter_on(self, on):
+        """Engage (True) or release (False) the starter; allowed during a run."""
+        self._check(lib().ds_drivetrain_set_starter_on(self._h(), 1 if on else 0))
+
+    def starter_torque(self, speed_rpm):
+        """The starter's torque [N m] at crankshaft speed ``speed_rpm`` [rpm]
+        as a run applies it (0 when off)."""
+        return self._get(lib().ds_drivetrain_starter_torque, _real(speed_rpm, "speed_rpm"))
+
 
 class Governor(_Handle):
     """ds_governor: fuel per cylinder per cycle at each start of injection."""

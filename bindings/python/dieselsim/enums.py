@@ -184,6 +184,8 @@ class EngineValue(IntEnum):
     LOAD_TORQUE = 8
     FUEL = 9
     CYCLE = 10
+    STARTER_TORQUE = 11
+    MOTION = 12
 
 
 class EngineCycle(IntEnum):

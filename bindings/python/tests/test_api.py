@@ -190,6 +190,25 @@ class TestBadArguments(unittest.TestCase):
         self.assertIsInstance(cm.exception, ds.SimulationError)
         self.assertEqual(cm.exception.status, ds.Status.ERR_STALL)
 
+    def test_starter_turns_the_engine_from_rest(self):
+        rig = build_engine(fuel=0.0, load=0.0)
+        rig.dt.set_starter([0.0, 400.0], [1200.0, 0.0])
+        self.assertEqual(rig.dt.starter_torque(100.0), 0.0)  # off
+        rig.eng.start(0.0)
+        for _ in range(20):
+            rig.eng.advance_time(1e-3)
+        self.assertEqual(rig.eng.value(ds.EngineValue.SPEED), 0.0)
+        self.assertEqual(rig.eng.value(ds.EngineValue.MOTION), 0.0)
+        rig.dt.set_starter_on(True)
+        self.assertEqual(rig.dt.starter_torque(100.0), 900.0)
+        for _ in range(200):
+            rig.eng.advance_time(1e-3)
+        self.assertGreater(rig.eng.value(ds.EngineValue.SPEED), 50.0)
+        self.assertEqual(rig.eng.value(ds.EngineValue.MOTION), 1.0)
+        self.assertGreater(rig.eng.value(ds.EngineValue.STARTER_TORQUE), 0.0)
+        with self.assertRaises(ds.InvalidArgumentError):
+            rig.dt.set_starter([0.0, 400.0], [1200.0, 10.0])
+
 
 class TestSingleCylinder(unittest.TestCase):
     def test_table1_point(self):

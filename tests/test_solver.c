@@ -238,6 +238,76 @@ START_TEST(the_real_time_mode_has_a_bounded_cost)
 }
 END_TEST
 
+/* The DDC Series 60 cylinder at the Table 1 point over six cycles, with
+ * the given stepper, tolerance and maximum step; its sixth cycle's results. */
+enum { CONV_PEAK_P, CONV_PEAK_T, CONV_IMEP, CONV_BSFC, CONV_VOL_EFF, CONV_COUNT };
+static void table1_cycle(const char *stepper, double tol, double hmax, double out[CONV_COUNT])
+{
+    ds_context *ctx;
+    ck_assert_int_eq(ds_context_new(&ctx), DS_OK);
+    ds_manifold *im, *em;
+    ds_manifold_new(&im, ctx, DS_MANIFOLD_PRESCRIBED, DDC60_BOOST_PA, DDC60_INTAKE_T, 0.0);
+    ds_manifold_new(&em, ctx, DS_MANIFOLD_PRESCRIBED, DDC60_EXHAUST_PA, DDC60_EXHAUST_T,
+                    DDC60_EXHAUST_FAR);
+    ds_cylinder_options o;
+    ds_cylinder_options_init(&o, sizeof o);
+    ds_cylinder *c;
+    ck_assert_int_eq(ds_cylinder_new(&c, ctx, &o), DS_OK);
+    ds_cylinder_connect(c, DS_PORT_INTAKE, im);
+    ds_cylinder_connect(c, DS_PORT_EXHAUST, em);
+    ds_cylinder_set_fuel(c, DDC60_FULL_LOAD_FUEL_MG * 1e-6);
+    ds_run_options ro;
+    ds_run_options_init(&ro, sizeof ro);
+    ro.stepper = stepper;
+    ro.rel_tol = ro.abs_tol = tol;
+    ro.max_step_deg = hmax;
+    ro.max_cycles = 6;
+    ro.periodic_tol = 1e-14; /* never met: always six cycles */
+    ck_assert_int_eq(ds_cylinder_run_periodic(c, DDC60_RATED_RPM, &ro, NULL),
+                     DS_ERR_NOT_CONVERGED);
+    const int ids[CONV_COUNT] = {DS_CYCLE_PEAK_PRESSURE, DS_CYCLE_PEAK_TEMPERATURE,
+                                 DS_CYCLE_IMEP_NET, DS_CYCLE_BSFC,
+                                 DS_CYCLE_VOLUMETRIC_EFFICIENCY};
+    for (int i = 0; i < CONV_COUNT; i++)
+        ck_assert_int_eq(ds_cylinder_cycle_value(c, ids[i], &out[i]), DS_OK);
+    ds_cylinder_free(c);
+    ds_manifold_free(im);
+    ds_manifold_free(em);
+    ds_context_free(ctx);
+}
+
+/* Every cycle result's error against rk8pd at 1e-12 falls as the
+ * tolerance tightens by factors of 100 from 1e-3 to 1e-9 (default stepper
+ * and maximum step).  Between those, kinks inside steps (flow-coefficient
+ * tables, the orifice law's direction change) still make it non-monotone:
+ * an error may grow up to 4x from one half-decade to the next
+ * (docs/performance.md). */
+START_TEST(cycle_results_converge_monotonically_with_the_tolerance)
+{
+    static const char *const names[CONV_COUNT] = {"peak pressure", "peak temperature", "imep",
+                                                  "bsfc", "volumetric efficiency"};
+    double ref[CONV_COUNT], prev[CONV_COUNT];
+    table1_cycle("rk8pd", 1e-12, 0.25, ref);
+    for (int k = 0; k < 4; k++) {
+        const double tol = pow(10.0, -3.0 - 2.0 * k);
+        double v[CONV_COUNT];
+        table1_cycle("rkck", tol, 5.0, v);
+        for (int i = 0; i < CONV_COUNT; i++) {
+            const double err = fabs(v[i] / ref[i] - 1.0);
+            fprintf(stderr, "%s%s %.1e", i ? ", " : "tolerance ", i ? names[i] : "",
+                    i ? err : tol);
+            if (i == 0)
+                fprintf(stderr, ": %s %.1e", names[0], err);
+            if (k > 0)
+                ck_assert_msg(err < prev[i], "%s: error %.3g at tolerance %g, %.3g at %g",
+                              names[i], err, tol, prev[i], tol * 100);
+            prev[i] = err;
+        }
+        fprintf(stderr, "\n");
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("solver");
@@ -250,6 +320,7 @@ int main(void)
         {"event_order", ignitions_and_time_targets_in_one_step_are_handled_in_order},
         {"interpolated_peak", peak_pressure_is_found_between_step_ends},
         {"real_time_mode", the_real_time_mode_has_a_bounded_cost},
+        {"convergence", cycle_results_converge_monotonically_with_the_tolerance},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         TCase *t = tcase_create(cases[i].name);

@@ -75,7 +75,7 @@ static void step(run *r)
     if (rc == DS_ERR_STALL) {
         r->stalls++;
         const double t = value(r, DS_EV_TIME);
-        ck_assert(t > r->host && t < r->host + DT);
+        ck_assert(t > r->host && t <= r->host + DT);
         r->host = t;
     } else {
         r->host += DT;

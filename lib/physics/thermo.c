@@ -8,7 +8,29 @@
 #include "mixture_frozen.h"
 #include "thermo.h"
 
-/* Trilinear interpolation of the correction and its gradient. */
+/* Catmull-Rom weights of the four nodes around a point at fraction f of
+ * its interval, and their derivatives: the interpolant is C1 (slopes at
+ * the nodes are central differences), so the correction's gradient, which
+ * enters the energy equation, has no jumps at the nodes that an adaptive
+ * stepper would have to resolve. */
+static void catmull_rom(double f, double w[4], double dw[4])
+{
+    const double f2 = f * f, f3 = f2 * f;
+    w[0] = 0.5 * (-f3 + 2.0 * f2 - f);
+    w[1] = 0.5 * (3.0 * f3 - 5.0 * f2 + 2.0);
+    w[2] = 0.5 * (-3.0 * f3 + 4.0 * f2 + f);
+    w[3] = 0.5 * (f3 - f2);
+    dw[0] = 0.5 * (-3.0 * f2 + 4.0 * f - 1.0);
+    dw[1] = 0.5 * (9.0 * f2 - 10.0 * f);
+    dw[2] = 0.5 * (-9.0 * f2 + 8.0 * f + 1.0);
+    dw[3] = 0.5 * (3.0 * f2 - 2.0 * f);
+}
+
+/* The correction and its gradient: Catmull-Rom in T and ln p (C1), linear
+ * in eta(phi).  Below the first T node the table is reflected (its value
+ * there is 0 and the frozen side's correction is identically 0, so the
+ * slope at DS_DISS_T0 is 0: C1 across it); past the other ends the end
+ * nodes repeat. */
 static void ds_dissoc_interp(double T, double lnp, double phi, double v[2], double dT[2],
                              double dlnp[2], double dphi[2])
 {
@@ -32,37 +54,43 @@ static void ds_dissoc_interp(double T, double lnp, double phi, double v[2], doub
         z = DS_DISS_NPHI - 1;
         gz = 0.0;
     }
+    if (x < 0.0)
+        x = 0.0;
     int i = (int)x, j = (int)y, k = (int)z;
-    if (i > DS_DISS_NT - 2) {
+    if (i > DS_DISS_NT - 2)
         i = DS_DISS_NT - 2;
-    }
-    if (j > DS_DISS_NP - 2) {
+    if (j > DS_DISS_NP - 2)
         j = DS_DISS_NP - 2;
-    }
-    if (k > DS_DISS_NPHI - 2) {
+    if (k > DS_DISS_NPHI - 2)
         k = DS_DISS_NPHI - 2;
-    }
     const double fx = x - i, fy = y - j, fz = z - k;
+    double wx[4], dwx[4], wy[4], dwy[4];
+    catmull_rom(fx, wx, dwx);
+    catmull_rom(fy, wy, dwy);
+    int ti[4], pj[4];
+    for (int m = 0; m < 4; m++) {
+        int a = i - 1 + m, b = j - 1 + m;
+        ti[m] = a < 0 ? -a : a > DS_DISS_NT - 1 ? DS_DISS_NT - 1 : a;
+        pj[m] = b < 0 ? 0 : b > DS_DISS_NP - 1 ? DS_DISS_NP - 1 : b;
+    }
     for (int c = 0; c < 2; c++) {
-        const double(*t0)[DS_DISS_NPHI][2] = ds_dissoc_table[i];
-        const double(*t1)[DS_DISS_NPHI][2] = ds_dissoc_table[i + 1];
-        const double c000 = t0[j][k][c], c001 = t0[j][k + 1][c];
-        const double c010 = t0[j + 1][k][c], c011 = t0[j + 1][k + 1][c];
-        const double c100 = t1[j][k][c], c101 = t1[j][k + 1][c];
-        const double c110 = t1[j + 1][k][c], c111 = t1[j + 1][k + 1][c];
-        /* along phi */
-        const double c00 = c000 + fz * (c001 - c000), c01 = c010 + fz * (c011 - c010);
-        const double c10 = c100 + fz * (c101 - c100), c11 = c110 + fz * (c111 - c110);
-        /* along ln p */
-        const double c0 = c00 + fy * (c01 - c00), c1 = c10 + fy * (c11 - c10);
-        v[c] = c0 + fx * (c1 - c0);
-        dT[c] = (c1 - c0) * (1.0 / DS_DISS_DT);
-        const double e0 = c01 - c00, e1 = c11 - c10; /* ln p differences */
-        dlnp[c] = (e0 + fx * (e1 - e0)) * gy;
-        const double d00 = c001 - c000, d01 = c011 - c010;
-        const double d10 = c101 - c100, d11 = c111 - c110;
-        const double d0 = d00 + fy * (d01 - d00), d1 = d10 + fy * (d11 - d10);
-        dphi[c] = (d0 + fx * (d1 - d0)) * gz;
+        /* s: value, sx, sy: its T and ln p derivatives (per node unit), at
+         * the two phi nodes */
+        double s[2] = {0, 0}, sx[2] = {0, 0}, sy[2] = {0, 0};
+        for (int a = 0; a < 4; a++)
+            for (int b = 0; b < 4; b++) {
+                const double *node = ds_dissoc_table[ti[a]][pj[b]][k];
+                for (int q = 0; q < 2; q++) {
+                    const double f = node[2 * q + c]; /* [k + q][c] */
+                    s[q] += wx[a] * wy[b] * f;
+                    sx[q] += dwx[a] * wy[b] * f;
+                    sy[q] += wx[a] * dwy[b] * f;
+                }
+            }
+        v[c] = s[0] + fz * (s[1] - s[0]);
+        dT[c] = (sx[0] + fz * (sx[1] - sx[0])) * (1.0 / DS_DISS_DT);
+        dlnp[c] = (sy[0] + fz * (sy[1] - sy[0])) * gy;
+        dphi[c] = (s[1] - s[0]) * gz;
     }
 }
 

@@ -8,7 +8,8 @@
  * (over the first seconds: the reference is slow).  Errors are relative to
  * the largest magnitude of the quantity in the run, since the brake torque
  * passes through zero.  Reports figures; asserts nothing.
- * Usage: bench_transients [case] [--quick] */
+ * Usage: bench_transients [case] [--quick] [--stepper S] [--tol T] [--max-step DEG]
+ * (the last three replace the defaults, to compare settings). */
 #include <dieselsim/dieselsim.h>
 
 #include <math.h>
@@ -153,11 +154,18 @@ int main(int argc, char **argv)
         {"6 cylinders at idle (600 rpm)", IDLE, 0, 0, 10.0, 2.0},
         {"turbocharged fueling step (--air-path turbo)", FUELING_STEP, 1, 0, 10.0, 3.0},
     };
-    const char *only = NULL;
+    const char *only = NULL, *stepper = NULL;
     int quick = 0;
+    double tol = 1e-5, hmax = 5.0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--quick") == 0)
             quick = 1;
+        else if (strcmp(argv[i], "--stepper") == 0 && i + 1 < argc)
+            stepper = argv[++i];
+        else if (strcmp(argv[i], "--tol") == 0 && i + 1 < argc)
+            tol = atof(argv[++i]), stepper = stepper ? stepper : "rkck";
+        else if (strcmp(argv[i], "--max-step") == 0 && i + 1 < argc)
+            hmax = atof(argv[++i]), stepper = stepper ? stepper : "rkck";
         else
             only = argv[i];
     }
@@ -165,23 +173,28 @@ int main(int argc, char **argv)
         transient_cli cli = {NULL, NULL, 1.0, -1.0, turbo};
         idle_fuel[turbo] = transient_idle_fuel(&cli, 0.0);
     }
-    printf("bench_transients: 1 ms co-simulation calls, default settings (rkck, 1e-5, 5 deg), "
-           "one core; errors against rk8pd 1e-10, 0.5 deg\n");
+    if (stepper == NULL)
+        printf("bench_transients: 1 ms co-simulation calls, default settings (rkck, 1e-5, 5 "
+               "deg), one core; errors against rk8pd 1e-10, 0.5 deg\n");
+    else
+        printf("bench_transients: 1 ms co-simulation calls, %s, tolerance %g, max step %g deg, "
+               "one core; errors against rk8pd 1e-10, 0.5 deg\n",
+               stepper, tol, hmax);
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         const bench_case *bc = &cases[i];
         if (only != NULL && strstr(bc->name, only) == NULL)
             continue;
         series r, again, chk, ref;
-        run(bc, NULL, 0, 0, quick ? 2.0 : bc->seconds, &r);
+        run(bc, stepper, tol, hmax, quick ? 2.0 : bc->seconds, &r);
         if (r.rc != DS_OK)
             return 1;
         double slow = r.wall;
         for (int k = 0; k < (quick ? 0 : 2); k++) {
-            run(bc, NULL, 0, 0, bc->seconds, &again);
+            run(bc, stepper, tol, hmax, bc->seconds, &again);
             r.wall = fmin(r.wall, again.wall);
             slow = fmax(slow, again.wall);
         }
-        run(bc, NULL, 0, 0, bc->ref_seconds, &chk);
+        run(bc, stepper, tol, hmax, bc->ref_seconds, &chk);
         run(bc, "rk8pd", 1e-10, 0.5, bc->ref_seconds, &ref);
         int n = chk.n < ref.n ? chk.n : ref.n;
         printf("  %s\n", bc->name);

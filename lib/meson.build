@@ -46,6 +46,7 @@ libdieselsim_sources = files(
   'physics/turbomachine.c',
   'physics/valve.c',
   'solver/integrator.c',
+  'solver/multirate.c',
   'solver/periodic.c',
   'solver/system.c',
 )

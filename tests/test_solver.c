@@ -308,6 +308,91 @@ START_TEST(cycle_results_converge_monotonically_with_the_tolerance)
 }
 END_TEST
 
+/* The paper's engine at rated (speed held by a dynamometer inertia) and
+ * through the fueling step's first second, each cylinder on its own steps
+ * against one step sequence for the engine: every engine cycle's brake
+ * torque and cylinder 1's peak pressure and IMEP agree to the coupling
+ * tolerance's order (10 x rel_tol, times a few for both runs' own errors),
+ * and the macro steps were taken with few repeats. */
+static void multirate_run(int multirate, double rpm, double fuel_mg, double inertia, int calls,
+                          double *brake, double *peak, double *imep, int *cycles, double st[4])
+{
+    ddc60 d;
+    ck_assert_int_eq(ddc60_open(&d, DDC60_PRESCRIBED, inertia), DS_OK);
+    ds_manifold_set_state(d.intake, DDC60_BOOST_PA, DDC60_INTAKE_T, 0.0);
+    ds_manifold_set_state(d.exhaust, DDC60_EXHAUST_PA, DDC60_EXHAUST_T, DDC60_EXHAUST_FAR);
+    ds_run_options ro;
+    ds_run_options_init(&ro, sizeof ro);
+    ck_assert_int_eq(ro.multirate, 1); /* the default */
+    ro.multirate = multirate;
+    ck_assert_int_eq(ds_engine_set_run_options(d.eng, &ro), DS_OK);
+    ds_engine_set_fuel(d.eng, fuel_mg * 1e-6);
+    ck_assert_int_eq(ds_engine_start(d.eng, rpm), DS_OK);
+    double seen = 0;
+    *cycles = 0;
+    for (int k = 0; k < calls; k++) {
+        if (k == calls / 4)
+            ds_engine_set_fuel(d.eng, DDC60_FULL_LOAD_FUEL_MG * 1e-6);
+        ck_assert_msg(ds_engine_advance_time(d.eng, 1e-3) == DS_OK, "%s",
+                      ds_engine_last_error(d.eng));
+        double c;
+        ds_engine_value(d.eng, DS_EV_CYCLE, &c);
+        if (c > seen && *cycles < 64) {
+            seen = c;
+            ds_cylinder *c1 = ds_engine_cylinder(d.eng, 1);
+            ds_engine_cycle_value(d.eng, DS_EC_BRAKE_TORQUE, &brake[*cycles]);
+            ds_cylinder_cycle_value(c1, DS_CYCLE_PEAK_PRESSURE, &peak[*cycles]);
+            ds_cylinder_cycle_value(c1, DS_CYCLE_IMEP_NET, &imep[*cycles]);
+            ++*cycles;
+        }
+    }
+    for (int i = 0; i < 4; i++)
+        ds_engine_solver_stat(
+            d.eng, i == 0 ? DS_STAT_RHS_EVALS : DS_STAT_MULTIRATE_STEPS + i - 1, &st[i]);
+    st[0] /= seen;
+    ddc60_close(&d);
+}
+
+START_TEST(each_cylinder_on_its_own_steps_agrees_with_one_step_sequence)
+{
+    static const struct {
+        const char *name;
+        double rpm, fuel_mg, inertia;
+    } runs[] = {
+        {"rated", DDC60_RATED_RPM, DDC60_FULL_LOAD_FUEL_MG, 1e4},
+        {"fueling step", 1000.0, 40.0, 21.0},
+    };
+    for (size_t r = 0; r < sizeof runs / sizeof runs[0]; r++) {
+        double b[2][64], p[2][64], m[2][64], st[2][4];
+        int n[2];
+        for (int mr = 0; mr < 2; mr++)
+            multirate_run(mr, runs[r].rpm, runs[r].fuel_mg, runs[r].inertia, 1000, b[mr], p[mr],
+                          m[mr], &n[mr], st[mr]);
+        ck_assert_int_eq(n[0], n[1]);
+        ck_assert_int_gt(n[0], 5);
+        double bmax = 0, worst[3] = {0, 0, 0};
+        for (int i = 0; i < n[0]; i++)
+            bmax = fmax(bmax, fabs(b[0][i]));
+        for (int i = 0; i < n[0]; i++) {
+            worst[0] = fmax(worst[0], fabs(b[1][i] - b[0][i]) / bmax);
+            worst[1] = fmax(worst[1], fabs(p[1][i] / p[0][i] - 1));
+            worst[2] = fmax(worst[2], fabs(m[1][i] / m[0][i] - 1));
+        }
+        fprintf(stderr,
+                "%s, %d cycles: multirate against one step sequence: brake torque %.1e, peak "
+                "pressure %.1e, imep %.1e; evaluations per cycle %.0f against %.0f; %.0f macro "
+                "steps, %.0f repeated, %.0f coupled\n",
+                runs[r].name, n[0], worst[0], worst[1], worst[2], st[1][0], st[0][0], st[1][1],
+                st[1][2], st[1][3]);
+        for (int k = 0; k < 3; k++)
+            ck_assert_double_lt(worst[k], 3e-4);
+        ck_assert_double_eq(st[0][1], 0.0); /* off: no macro steps */
+        ck_assert_double_gt(st[1][1], 500.0);
+        ck_assert_double_lt(st[1][2], 0.1 * st[1][1]);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("solver");
@@ -321,6 +406,7 @@ int main(void)
         {"interpolated_peak", peak_pressure_is_found_between_step_ends},
         {"real_time_mode", the_real_time_mode_has_a_bounded_cost},
         {"convergence", cycle_results_converge_monotonically_with_the_tolerance},
+        {"multirate", each_cylinder_on_its_own_steps_agrees_with_one_step_sequence},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         TCase *t = tcase_create(cases[i].name);

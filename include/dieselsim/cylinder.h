@@ -193,6 +193,11 @@ typedef struct ds_run_options {
                                 with no error control and no iteration that depends on the
                                 state (docs/performance.md gives the accuracy per step);
                                 needs a Runge-Kutta stepper (not msadams or msbdf) */
+    int multirate;         /**< engines: 1 (default) each cylinder on its own steps where
+                                the engine allows it (prescribed manifolds, no turbocharger
+                                or wastegate, an explicit Runge-Kutta stepper, adaptive
+                                steps; docs/architecture.md), 0 one step sequence for the
+                                whole engine (since 0.2) */
 } ds_run_options;
 
 /** Fill @p opts with the defaults and set its size.

@@ -348,10 +348,19 @@ DS_API int ds_engine_record_csv(ds_engine *eng, const char *path, double interva
 
 /** Solver statistics since the last ds_engine_start(). */
 typedef enum ds_solver_stat {
-    DS_STAT_STEPS = 0,     /**< accepted steps */
-    DS_STAT_RHS_EVALS = 1, /**< derivative evaluations (including Jacobians) */
+    DS_STAT_STEPS = 0,     /**< accepted steps (with each cylinder on its own steps: the
+                                crankshaft's) */
+    DS_STAT_RHS_EVALS = 1, /**< derivative evaluations (including Jacobians), in whole-engine
+                                equivalents: with each cylinder on its own steps, a cylinder's
+                                or the crankshaft's evaluation counts 1/cylinders */
     DS_STAT_EVENTS = 2,    /**< stops at discrete events */
-    DS_STAT_COUNT = 3      /**< number of statistics in this version */
+    DS_STAT_MULTIRATE_STEPS = 3,   /**< macro steps with each cylinder on its own steps
+                                        (ds_run_options.multirate; since 0.2) */
+    DS_STAT_MULTIRATE_REPEATS = 4, /**< of those, repeated because the speed left its
+                                        prediction (since 0.2) */
+    DS_STAT_MULTIRATE_COUPLED = 5, /**< macro steps the whole-engine integrator took instead
+                                        (near zero speed, after a failure; since 0.2) */
+    DS_STAT_COUNT = 6              /**< number of statistics in this version */
 } ds_solver_stat;
 
 /**

@@ -44,7 +44,40 @@ static int op_initial_state(void *self, const ds_signals *s, double *y)
     cs->motion = cs->omega0 > 0 ? DS_CS_FORWARD : DS_CS_HELD;
     cs->slow = cs->omega0 < DS_SLOW_OMEGA * (1.0 + DS_CS_SLOW_HYSTERESIS);
     cs->running = cs->omega0 >= cs->stall_omega;
+    cs->hist.count = cs->hist.head = 0;
     return DS_OK;
+}
+
+/* Appends a step end to the speed history over the crank angle (running
+ * only, where dtheta/dx = 1); a step that does not start where the last
+ * ended (a restart, an event that set the angle) begins a new history. */
+static void record_history(ds_crankshaft *cs, const ds_step *st)
+{
+    ds_cs_history *h = &cs->hist;
+    if (cs->slow) {
+        h->count = h->head = 0;
+        return;
+    }
+    const int last = h->count > 0 ? ds_cs_history_index(h, h->count - 1) : -1;
+    if (last < 0 || h->x[last] != st->angle_a) {
+        h->count = h->head = 0;
+        h->x[0] = st->angle_a;
+        h->w[0] = st->y_a[DS_CS_OMEGA];
+        h->dw[0] = st->dy_a[DS_CS_OMEGA];
+        h->count = 1;
+    }
+    if (!(st->angle_b > h->x[ds_cs_history_index(h, h->count - 1)]))
+        return;
+    int i;
+    if (h->count < DS_CS_HISTORY) {
+        i = ds_cs_history_index(h, h->count++);
+    } else {
+        i = h->head;
+        h->head = (h->head + 1) % DS_CS_HISTORY;
+    }
+    h->x[i] = st->angle_b;
+    h->w[i] = st->y_b[DS_CS_OMEGA];
+    h->dw[i] = st->dy_b[DS_CS_OMEGA];
 }
 
 /* v limited to [-r, r]. */
@@ -196,6 +229,8 @@ static int op_accept_step(void *self, const ds_signals *s, const double *y)
 {
     ds_crankshaft *cs = self;
     const double w = y[DS_CS_OMEGA];
+    if (s->step != NULL)
+        record_history(cs, s->step);
     ds_extremum_push(&cs->omega, s->theta, w);
     if (w >= cs->stall_omega)
         cs->running = 1;
@@ -257,6 +292,10 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
     case 8:
         *ptr = &cs->motion;
         *size = 3 * sizeof cs->motion;
+        return 1;
+    case 9:
+        *ptr = &cs->hist;
+        *size = sizeof cs->hist;
         return 1;
     default:
         return 0;

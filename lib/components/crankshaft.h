@@ -43,6 +43,17 @@ enum { DS_CS_BACKWARD = -1, DS_CS_HELD = 0, DS_CS_FORWARD = 1 };
  * crank angle above DS_SLOW_OMEGA. */
 #define DS_CS_SLOW_HYSTERESIS 1e-3
 
+/* The speed over the last accepted steps while running (x the crank
+ * angle): the multirate driver's periodic prediction reads it
+ * (solver/multirate.h).  A ring of step ends, contiguous in x. */
+#define DS_CS_HISTORY 512
+typedef struct ds_cs_history {
+    int count, head;          /* points held; index of the oldest */
+    double x[DS_CS_HISTORY];  /* crank angle [rad] */
+    double w[DS_CS_HISTORY];  /* omega [rad/s] */
+    double dw[DS_CS_HISTORY]; /* d(omega)/d(theta) [1/s] */
+} ds_cs_history;
+
 typedef struct ds_crankshaft {
     ds_error err;
     ds_cylinder **cyl; /* borrowed from the engine */
@@ -68,9 +79,16 @@ typedef struct ds_crankshaft {
     ds_extremum omega; /* speed extremes over the cycle */
     double result[DS_EC_VALUE_COUNT];
     int have_result;
+    ds_cs_history hist;
 } ds_crankshaft;
 
 extern const ds_component_ops ds_crankshaft_ops;
+
+/* The history's i-th point from the oldest (0 <= i < hist.count). */
+static inline int ds_cs_history_index(const ds_cs_history *h, int i)
+{
+    return (h->head + i) % DS_CS_HISTORY;
+}
 
 /* Fuel injected by all cylinders since the run began [kg]. */
 double ds_crankshaft_fuel_injected(const ds_crankshaft *cs);

@@ -672,6 +672,25 @@ const ds_cylinder_torque *ds_cylinder_torque_terms(const ds_cylinder *c)
     return &c->tq;
 }
 
+void ds_cylinder_set_torque_from_work(ds_cylinder *c, const ds_signals *s, double work_rate)
+{
+    ds_crank_state k;
+    if (s->trig_valid) /* sin, cos of theta + phase by the addition theorem */
+        ds_crank_eval_sc(&c->crank, s->sin_theta * c->cos_phase + s->cos_theta * c->sin_phase,
+                         s->cos_theta * c->cos_phase - s->sin_theta * c->sin_phase, &k);
+    else
+        ds_crank_eval(&c->crank, wrap(s->theta + c->phase), &k);
+    /* (p - p_cc) A dx/dtheta = p dV/dtheta - p_cc dV/dtheta, dV = A dx */
+    const double mr = c->opts.reciprocating_mass;
+    c->tq = (ds_cylinder_torque){work_rate - c->opts.crankcase_pressure * k.dv,
+                                 mr * k.dx * k.dx, mr * k.dx * k.d2x};
+}
+
+int ds_cylinder_has_observer(const ds_cylinder *c)
+{
+    return c->observer != NULL;
+}
+
 double ds_cylinder_friction_torque(const ds_cylinder *c, double omega)
 {
     double n = fabs(omega) * 30.0 / M_PI;

@@ -37,6 +37,14 @@ typedef struct ds_cylinder_torque {
 
 const ds_cylinder_torque *ds_cylinder_torque_terms(const ds_cylinder *cyl);
 
+/* Sets the torque terms at the reference angle of s from the rate of the
+ * cylinder's work quadrature dW/dtheta = p dV/dtheta [J/rad] (the
+ * multirate driver's view of a cylinder integrated on its own steps). */
+void ds_cylinder_set_torque_from_work(ds_cylinder *cyl, const ds_signals *s, double work_rate);
+
+/* 1 if an observer is installed. */
+int ds_cylinder_has_observer(const ds_cylinder *cyl);
+
 /* Friction torque [N m] of this cylinder at crankshaft speed omega [rad/s]. */
 double ds_cylinder_friction_torque(const ds_cylinder *cyl, double omega);
 

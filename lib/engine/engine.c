@@ -15,6 +15,7 @@
 #include "core/run_lock.h"
 #include "csv_writer.h"
 #include "solver/integrator.h"
+#include "solver/multirate.h"
 
 #include <math.h>
 #include <stdatomic.h>
@@ -64,6 +65,7 @@ struct ds_engine {
     double fuel;
     ds_system sys;
     ds_integrator *in;
+    ds_multirate *mr; /* each cylinder on its own steps, where it applies (NULL: not) */
     ds_crankshaft cs;
     int started;
     int locked;           /* the components' run locks are held (between start and stop) */
@@ -163,6 +165,8 @@ static int close_csv(ds_engine *e);
 static void stop_run(ds_engine *e)
 {
     unlock_components(e);
+    ds_multirate_free(e->mr);
+    e->mr = NULL;
     ds_integrator_free(e->in);
     e->in = NULL;
     ds_system_release(&e->sys);
@@ -666,6 +670,39 @@ static int find_plenums(ds_engine *e)
     return rc;
 }
 
+/* Each cylinder on its own steps applies where cylinders meet only
+ * through the crankshaft: prescribed manifolds, no turbocharger or
+ * wastegate, an explicit Runge-Kutta stepper, adaptive steps. */
+static int multirate_applies(const ds_engine *e)
+{
+    static const char *const explicit_rk[] = {"rk2", "rk4", "rkf45", "rkck", "rk8pd"};
+    int rk = 0;
+    for (size_t i = 0; i < sizeof explicit_rk / sizeof explicit_rk[0]; i++)
+        rk |= strcmp(e->ro.stepper, explicit_rk[i]) == 0;
+    return e->ro.multirate && rk && e->ro.fixed_step_deg == 0.0 && e->nplenum == 0 &&
+           e->ntc == 0 && e->nwg == 0 && e->n > 1;
+}
+
+/* The crank angle over which the speed repeats: one firing interval when
+ * the cylinders fire evenly, else the engine cycle [rad]. */
+static double speed_period(const ds_engine *e)
+{
+    const double cycle = 4.0 * M_PI, even = cycle / e->n;
+    for (int i = 0; i < e->n; i++) {
+        double k = fmod(e->delay[i], cycle) / even;
+        if (fabs(k - round(k)) > 1e-9)
+            return cycle;
+    }
+    /* every firing slot taken once */
+    int seen[MAX_CYLINDERS] = {0};
+    for (int i = 0; i < e->n; i++) {
+        int k = (int)lround(fmod(e->delay[i], cycle) / even) % e->n;
+        if (seen[k]++)
+            return cycle;
+    }
+    return even;
+}
+
 int ds_engine_start(ds_engine *e, double speed_rpm)
 {
     if (e == NULL)
@@ -763,6 +800,14 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
     ds_sample_hook hook = {hook_next, hook_sample, e};
     ds_integrator_set_sample_hook(e->in, &hook);
     ds_integrator_set_interrupt(e->in, &e->interrupt);
+    if (multirate_applies(e)) {
+        const ds_multirate_config mc = {&e->sys, e->in,           set,  e->n,         e->cyl,
+                                        cs,      speed_period(e), hook, &e->interrupt};
+        if (ds_multirate_new(&e->mr, &mc, &e->err) != DS_OK) {
+            stop_run(e);
+            return e->err.status;
+        }
+    }
     e->dt_revision = ds_drivetrain_revision(e->dt);
     e->started = 1;
     rc = compute_outputs(e, 0.0, ds_integrator_state(e->in));
@@ -781,7 +826,13 @@ static int advance(ds_engine *e, double theta_end, double t_end)
      * discard the stepper's history so no old derivative is reused. */
     ds_integrator_reset(e->in);
     e->dt_revision = ds_drivetrain_revision(e->dt);
-    int rc = ds_integrator_advance(e->in, theta_end, t_end, &e->err);
+    int rc;
+    if (e->mr != NULL) {
+        ds_multirate_reset(e->mr);
+        rc = ds_multirate_advance(e->mr, theta_end, t_end, &e->err);
+    } else {
+        rc = ds_integrator_advance(e->in, theta_end, t_end, &e->err);
+    }
     int rc2 = compute_outputs(e, ds_integrator_theta(e->in), ds_integrator_state(e->in));
     if (rc != DS_OK)
         return rc;
@@ -894,9 +945,18 @@ int ds_engine_solver_stat(const ds_engine *e, int stat, double *out)
                              DS_STAT_COUNT - 1);
     if (e->in == NULL)
         return ds_fail_query(&e->err, DS_ERR_STATE, "call ds_engine_start() first");
-    const double v[DS_STAT_COUNT] = {(double)ds_integrator_steps(e->in),
-                                     (double)e->sys.rhs_evals,
-                                     (double)ds_integrator_events(e->in)};
+    double v[DS_STAT_COUNT] = {(double)ds_integrator_steps(e->in), (double)e->sys.rhs_evals,
+                               (double)ds_integrator_events(e->in)};
+    if (e->mr != NULL) { /* whole-system equivalents (solver/multirate.h) */
+        ds_multirate_stats ms;
+        ds_multirate_get_stats(e->mr, &ms);
+        v[DS_STAT_STEPS] += (double)ms.steps;
+        v[DS_STAT_RHS_EVALS] += ms.evals;
+        v[DS_STAT_EVENTS] += (double)ms.events;
+        v[DS_STAT_MULTIRATE_STEPS] = (double)ms.macro;
+        v[DS_STAT_MULTIRATE_REPEATS] = (double)ms.repeated;
+        v[DS_STAT_MULTIRATE_COUPLED] = (double)ms.coupled;
+    }
     *out = v[stat];
     return DS_OK;
 }
@@ -970,6 +1030,18 @@ static size_t walk_data(const ds_engine *e, unsigned char *buf, int copy, uint64
                 *shape = fnv(*shape, &sz, sizeof sz);
             off += sz;
         }
+    }
+    if (e->mr != NULL) { /* the multirate integrators' step guesses */
+        void *ptr;
+        size_t sz;
+        ds_multirate_data(e->mr, &ptr, &sz);
+        if (copy > 0)
+            memcpy(buf + off, ptr, sz);
+        else if (copy < 0)
+            memcpy(ptr, buf + off, sz);
+        if (shape != NULL)
+            *shape = fnv(*shape, &sz, sizeof sz);
+        off += sz;
     }
     return off;
 }

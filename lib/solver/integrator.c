@@ -65,6 +65,8 @@ struct ds_integrator {
     int dy_a_valid;    /* dy_a = f(x, y) of the current state */
     int dy_b_valid;    /* dy_b = f(x, y): the last step's end derivative */
     ds_sample_hook hook;
+    ds_step_fn step_fn; /* ds_integrator_set_step_hook() */
+    void *step_user;
     atomic_int *interrupt; /* set by another thread: return at the next step */
     long steps;
     long events;
@@ -273,6 +275,12 @@ double ds_integrator_step_guess(const ds_integrator *in)
 long ds_integrator_events(const ds_integrator *in)
 {
     return in->events;
+}
+
+void ds_integrator_set_step_hook(ds_integrator *in, ds_step_fn fn, void *user)
+{
+    in->step_fn = fn;
+    in->step_user = user;
 }
 
 void ds_integrator_set_interrupt(ds_integrator *in, atomic_int *flag)
@@ -754,6 +762,8 @@ static int accept(ds_integrator *in, ds_error *err)
         if (r != DS_OK)
             return component_fail(in, i, r, err);
     }
+    if (in->step_fn != NULL)
+        in->step_fn(in->step_user, in->x_a, in->x, in->y_a, in->dy_a, in->y, in->dy_b);
     return DS_OK;
 }
 

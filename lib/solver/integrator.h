@@ -62,6 +62,13 @@ typedef struct ds_sample_hook {
 } ds_sample_hook;
 void ds_integrator_set_sample_hook(ds_integrator *in, const ds_sample_hook *hook);
 
+/* Called after every accepted step with the whole step (n states at both
+ * ends with their derivatives d/dx): the multirate driver records the
+ * trajectories with it.  NULL fn: none. */
+typedef void (*ds_step_fn)(void *user, double x_a, double x_b, const double *y_a,
+                           const double *dy_a, const double *y_b, const double *dy_b);
+void ds_integrator_set_step_hook(ds_integrator *in, ds_step_fn fn, void *user);
+
 /* A flag another thread may set: ds_integrator_advance() clears it and
  * returns DS_ERR_INTERRUPTED before its next step (NULL: none). */
 void ds_integrator_set_interrupt(ds_integrator *in, atomic_int *flag);

@@ -24,6 +24,7 @@ static void run_defaults(ds_run_options *o)
     o->max_step_deg = 5.0;
     o->max_cycles = 60;
     o->periodic_tol = 1e-4; /* ten times the integration tolerance, above its noise */
+    o->multirate = 1;
 }
 
 int ds_run_options_init(ds_run_options *o, size_t size)
@@ -64,6 +65,8 @@ int ds_run_options_check(ds_error *e, const ds_run_options *in, ds_run_options *
     if (!(o->fixed_step_deg == 0.0 || ds_in_range(o->fixed_step_deg, 0.01, 30.0)))
         return ds_fail(e, DS_ERR_INVALID, "fixed_step_deg = %g is neither 0 nor in 0.01..30",
                        o->fixed_step_deg);
+    if (o->multirate != 0 && o->multirate != 1)
+        return ds_fail(e, DS_ERR_INVALID, "multirate = %d is neither 0 nor 1", o->multirate);
     if (o->fixed_step_deg > 0 &&
         (strcmp(o->stepper, "msadams") == 0 || strcmp(o->stepper, "msbdf") == 0))
         return ds_fail(e, DS_ERR_INVALID,

@@ -98,10 +98,12 @@ int ds_system_check_finite(ds_system *sys, const double *dy)
 
 void ds_system_signals(const ds_system *sys, double x, const double *y, ds_signals *s)
 {
-    (void)x;
     s->theta = y[DS_SYS_THETA];
     s->time = y[DS_SYS_TIME];
     s->omega = sys->omega_index > 0 ? y[sys->omega_index] : sys->omega;
+    s->alpha = sys->alpha;
+    if (sys->omega_index == 0 && sys->omega_fn != NULL)
+        s->omega = sys->omega_fn(sys->omega_user, x, &s->alpha);
     if (ds_system_slow(sys)) {
         s->dt_dx = 1.0 / DS_SLOW_OMEGA;
         s->dtheta_dx = s->omega / DS_SLOW_OMEGA;
@@ -109,11 +111,28 @@ void ds_system_signals(const ds_system *sys, double x, const double *y, ds_signa
         s->dt_dx = 1.0 / s->omega;
         s->dtheta_dx = 1.0;
     }
-    s->alpha = sys->alpha;
     s->range = NULL;
     s->step = NULL;
     s->trig_valid = 0;
     s->fired = NULL;
+}
+
+size_t ds_system_walk_data(const ds_system *sys, unsigned char *buf, int copy)
+{
+    size_t off = 0;
+    for (int c = 0; c < sys->count; c++) {
+        const ds_system_entry *en = &sys->entries[c];
+        void *ptr;
+        size_t sz;
+        for (int i = 0; en->ops->data != NULL && en->ops->data(en->self, i, &ptr, &sz); i++) {
+            if (copy > 0)
+                memcpy(buf + off, ptr, sz);
+            else if (copy < 0)
+                memcpy(ptr, buf + off, sz);
+            off += sz;
+        }
+    }
+    return off;
 }
 
 int ds_system_rhs(ds_system *sys, double x, const double *y, double *dy)

@@ -33,6 +33,10 @@ typedef struct ds_system {
     int omega_index; /* state holding the crankshaft speed, 0 = prescribed */
     double alpha;    /* crankshaft acceleration of the last evaluation [rad/s^2] */
     const int *slow; /* 1: x is the scaled time (NULL: always the crank angle) */
+    /* A prescribed speed that varies (omega_index 0): omega and alpha at
+     * x (the multirate driver's prediction); NULL: the constant omega. */
+    double (*omega_fn)(const void *user, double x, double *alpha);
+    const void *omega_user;
     long rhs_evals;
     ds_error err;
     /* The last failing evaluation: which entry (-1: the system itself)
@@ -68,6 +72,10 @@ void ds_system_signals(const ds_system *sys, double x, const double *y, ds_signa
  * failure recorded (which entry's state, the value) for
  * ds_system_describe_failure. */
 int ds_system_check_finite(ds_system *sys, const double *dy);
+
+/* Bytes of every entry's discrete data (ops->data regions), and copying
+ * them to (copy > 0) or from (copy < 0) buf; returns the size. */
+size_t ds_system_walk_data(const ds_system *sys, unsigned char *buf, int copy);
 
 /* The derivative function: 0, DS_RHS_RETRY or DS_RHS_FATAL. */
 int ds_system_rhs(ds_system *sys, double x, const double *y, double *dy);

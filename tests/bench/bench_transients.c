@@ -9,7 +9,7 @@
  * the largest magnitude of the quantity in the run, since the brake torque
  * passes through zero.  Reports figures; asserts nothing.
  * Usage: bench_transients [case] [--quick] [--stepper S] [--tol T] [--max-step DEG]
- * (the last three replace the defaults, to compare settings). */
+ * [--multirate 0|1] (these replace the defaults, to compare settings). */
 #include <dieselsim/dieselsim.h>
 
 #include <math.h>
@@ -35,6 +35,7 @@ typedef struct series {
     int n;
     double brake[MAX_CYCLES], peak[MAX_CYCLES], imep[MAX_CYCLES];
     double wall, sim, evals, cycles;
+    double macro, repeats, coupled; /* multirate macro steps */
     int rc;
 } series;
 
@@ -53,6 +54,7 @@ static double ramp_torque(double t, void *user)
 
 /* One run; stepper NULL: the defaults. */
 static double idle_fuel[2]; /* prescribed, turbo: the examples' bisection */
+static int multirate = 1;   /* --multirate 0: one step sequence for the engine */
 
 static void run(const bench_case *bc, const char *stepper, double tol, double hmax,
                 double seconds, series *out)
@@ -62,12 +64,15 @@ static void run(const bench_case *bc, const char *stepper, double tol, double hm
     ddc60 d;
     if ((out->rc = transient_open(&d, &cli)) != DS_OK)
         return;
-    if (stepper != NULL) {
+    if (stepper != NULL || !multirate) {
         ds_run_options ro;
         ds_run_options_init(&ro, sizeof ro);
-        ro.stepper = stepper;
-        ro.rel_tol = ro.abs_tol = tol;
-        ro.max_step_deg = hmax;
+        if (stepper != NULL) {
+            ro.stepper = stepper;
+            ro.rel_tol = ro.abs_tol = tol;
+            ro.max_step_deg = hmax;
+        }
+        ro.multirate = multirate;
         ds_engine_set_run_options(d.eng, &ro);
     }
     ds_governor *gov = NULL;
@@ -126,6 +131,9 @@ static void run(const bench_case *bc, const char *stepper, double tol, double hm
     out->sim = seconds;
     out->cycles = cycles;
     ds_engine_solver_stat(d.eng, DS_STAT_RHS_EVALS, &out->evals);
+    ds_engine_solver_stat(d.eng, DS_STAT_MULTIRATE_STEPS, &out->macro);
+    ds_engine_solver_stat(d.eng, DS_STAT_MULTIRATE_REPEATS, &out->repeats);
+    ds_engine_solver_stat(d.eng, DS_STAT_MULTIRATE_COUPLED, &out->coupled);
     if (out->rc != DS_OK)
         fprintf(stderr, "bench_transients: %s: %s\n", bc->name, ds_engine_last_error(d.eng));
 done:
@@ -164,6 +172,8 @@ int main(int argc, char **argv)
             stepper = argv[++i];
         else if (strcmp(argv[i], "--tol") == 0 && i + 1 < argc)
             tol = atof(argv[++i]), stepper = stepper ? stepper : "rkck";
+        else if (strcmp(argv[i], "--multirate") == 0 && i + 1 < argc)
+            multirate = atoi(argv[++i]);
         else if (strcmp(argv[i], "--max-step") == 0 && i + 1 < argc)
             hmax = atof(argv[++i]), stepper = stepper ? stepper : "rkck";
         else
@@ -195,7 +205,10 @@ int main(int argc, char **argv)
             slow = fmax(slow, again.wall);
         }
         run(bc, stepper, tol, hmax, bc->ref_seconds, &chk);
+        const int mr = multirate; /* the reference: one coupled step sequence */
+        multirate = 0;
         run(bc, "rk8pd", 1e-10, 0.5, bc->ref_seconds, &ref);
+        multirate = mr;
         int n = chk.n < ref.n ? chk.n : ref.n;
         printf("  %s\n", bc->name);
         printf(
@@ -204,6 +217,10 @@ int main(int argc, char **argv)
             r.sim / r.wall, quick ? 1 : 3, r.wall, r.sim, r.sim / slow);
         printf("    evaluations per cycle   %7.0f  (%.0f cycles)\n", r.evals / r.cycles,
                r.cycles);
+        if (r.macro + r.coupled > 0)
+            printf("    multirate macro steps   %7.0f  (%.0f repeated, %.0f by the coupled "
+                   "integrator)\n",
+                   r.macro, r.repeats, r.coupled);
         printf(
             "    worst error, %d cycles   brake torque %.2e, peak pressure %.2e, imep %.2e\n",
             n, worst(chk.brake, ref.brake, n), worst(chk.peak, ref.peak, n),

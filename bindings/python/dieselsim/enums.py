@@ -209,3 +209,6 @@ class SolverStat(IntEnum):
     STEPS = 0
     RHS_EVALS = 1
     EVENTS = 2
+    MULTIRATE_STEPS = 3
+    MULTIRATE_REPEATS = 4
+    MULTIRATE_COUPLED = 5

@@ -6,6 +6,10 @@ beside the package; call load_library(path) first to choose it yourself.
 Each handle class mirrors one C object of include/dieselsim/*.h; every
 failing status raises a DieselSimError subclass with the library's message.
 """
+from __future__ import annotations
+
+from typing import Union
+
 from ._lib import REQUIRED_VERSION, CylinderOptions, TurbochargerOptions, lib
 from ._lib import load as load_library
 from .core import (Context, Cylinder, Drivetrain, Engine, Governor, Manifold, RunOptions,
@@ -37,21 +41,22 @@ __all__ = [
 ]
 
 
-def version():
-    """The loaded library's version as major*10000 + minor*100 + patch."""
+def version() -> int:
+    """The loaded library's version as major*10000 + minor*100 + patch [-]."""
     return lib().version_number
 
 
-def version_string():
+def version_string() -> str:
     """The loaded library's version as "MAJOR.MINOR.PATCH"."""
     return lib().version
 
 
-def library_path():
+def library_path() -> str:
     """The path or name the library was loaded from."""
     return lib().path
 
 
-def status_str(status):
+def status_str(status: Union[Status, int]) -> str:
     """The library's text for a status code."""
-    return lib().ds_status_str(int(status)).decode()
+    text: bytes = lib().ds_status_str(int(status))
+    return text.decode()

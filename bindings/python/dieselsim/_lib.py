@@ -6,12 +6,15 @@ site-packages this package was installed into), a meson build tree beside
 this package (the source tree's build*/lib/).  Every function the binding uses is
 declared once in _FUNCTIONS; the library's version is checked on loading.
 """
+from __future__ import annotations
+
 import ctypes
 import ctypes.util
 import os
 import sysconfig
 import threading
 from ctypes import POINTER, c_char_p, c_double, c_int, c_size_t, c_void_p
+from typing import Any, Dict, List, Optional, Tuple
 
 from .errors import LibraryNotFoundError, StateError, VersionError, error_for_status
 
@@ -26,9 +29,14 @@ _vp = c_void_p
 
 
 class CylinderOptions(ctypes.Structure):
-    """ds_cylinder_options, field for field (cylinder.h).  A new instance is
-    filled by ds_cylinder_options_init() (the DDC Series 60 cylinder, size
-    set); keyword arguments then change fields."""
+    """ds_cylinder_options, field for field (cylinder.h), in SI units as
+    there: bore, stroke, rod_length, valve diameters and lifts [m],
+    compression_ratio [-], valve and injection angles [deg], injection_rate
+    [kg/deg], fuel_lhv [J/kg], temperatures [K], ignition_delay_ea [K],
+    combustion_duration_deg [deg], reciprocating_mass [kg],
+    crankcase_pressure [Pa], scale factors [-].  A new instance is filled
+    by ds_cylinder_options_init() (the DDC Series 60 cylinder, size set);
+    keyword arguments then change fields."""
     _fields_ = [
         ("size", c_size_t),
         ("bore", _d), ("stroke", _d), ("rod_length", _d), ("compression_ratio", _d),
@@ -47,21 +55,26 @@ class CylinderOptions(ctypes.Structure):
         ("dissociation", c_int),
     ]
 
-    def __init__(self, **fields):
+    def __init__(self, **fields: Any) -> None:
+        """The preset, with the keyword arguments (field names) changed."""
         super().__init__()
         lib().check_plain(lib().ds_cylinder_options_init(ctypes.byref(self),
                                                          ctypes.sizeof(self)))
         _set_fields(self, fields)
 
-    def to_dict(self):
-        """The fields (without ``size``) as a dict."""
-        return {name: getattr(self, name) for name, _ in self._fields_[1:]}
+    def to_dict(self) -> Dict[str, Any]:
+        """The fields (without ``size``) as a dict, units as above."""
+        return {name: getattr(self, name) for name, *_ in self._fields_[1:]}
 
 
 class TurbochargerOptions(ctypes.Structure):
     """ds_turbocharger_options, field for field (turbocharger.h); a new
     instance is filled by ds_turbocharger_options_init() (the DDC Series 60
-    match), keyword arguments change fields."""
+    match), keyword arguments change fields.  Units: inertia [kg m^2],
+    mechanical_efficiency [-], initial_speed_rpm [rpm], turbine_area
+    [m^2], turbine_efficiency_max [-], turbine_bsr_opt [-],
+    turbine_radius [m], intercooler (0/1), intercooler_effectiveness [-],
+    coolant_temperature [K], intercooler_loss [Pa]."""
     _fields_ = [
         ("size", c_size_t),
         ("inertia", _d), ("mechanical_efficiency", _d), ("initial_speed_rpm", _d),
@@ -70,15 +83,16 @@ class TurbochargerOptions(ctypes.Structure):
         ("coolant_temperature", _d), ("intercooler_loss", _d),
     ]
 
-    def __init__(self, **fields):
+    def __init__(self, **fields: Any) -> None:
+        """The DDC Series 60 match, with the keyword arguments changed."""
         super().__init__()
         lib().check_plain(lib().ds_turbocharger_options_init(ctypes.byref(self),
                                                              ctypes.sizeof(self)))
         _set_fields(self, fields)
 
-    def to_dict(self):
-        """The fields (without ``size``) as a dict."""
-        return {name: getattr(self, name) for name, _ in self._fields_[1:]}
+    def to_dict(self) -> Dict[str, Any]:
+        """The fields (without ``size``) as a dict, units as above."""
+        return {name: getattr(self, name) for name, *_ in self._fields_[1:]}
 
 
 class RunOptionsStruct(ctypes.Structure):
@@ -90,8 +104,8 @@ class RunOptionsStruct(ctypes.Structure):
     ]
 
 
-def _set_fields(struct, fields):
-    known = {name for name, _ in struct._fields_}
+def _set_fields(struct: ctypes.Structure, fields: Dict[str, Any]) -> None:
+    known = {name for name, *_ in struct._fields_}
     for name, value in fields.items():
         if name not in known or name == "size":
             raise TypeError("%s has no field %r" % (type(struct).__name__, name))
@@ -99,18 +113,18 @@ def _set_fields(struct, fields):
 
 
 # Callback types (the typedefs of the headers).
-LOG_FN = ctypes.CFUNCTYPE(None, c_int, c_char_p, c_void_p)
-LOAD_FN = ctypes.CFUNCTYPE(c_int, c_double, c_double, _pd, c_void_p)
-FUEL_FN = ctypes.CFUNCTYPE(c_int, c_double, c_double, _pd, c_void_p)
-SAMPLE_FN = ctypes.CFUNCTYPE(c_int, c_void_p, c_void_p)
-OBSERVER_FN = ctypes.CFUNCTYPE(c_int, c_void_p, c_double, c_double, c_void_p)
+LOG_FN: Any = ctypes.CFUNCTYPE(None, c_int, c_char_p, c_void_p)
+LOAD_FN: Any = ctypes.CFUNCTYPE(c_int, c_double, c_double, _pd, c_void_p)
+FUEL_FN: Any = ctypes.CFUNCTYPE(c_int, c_double, c_double, _pd, c_void_p)
+SAMPLE_FN: Any = ctypes.CFUNCTYPE(c_int, c_void_p, c_void_p)
+OBSERVER_FN: Any = ctypes.CFUNCTYPE(c_int, c_void_p, c_double, c_double, c_void_p)
 
 _pcyl = POINTER(CylinderOptions)
 _ptc = POINTER(TurbochargerOptions)
 _pro = POINTER(RunOptionsStruct)
 
 # name: (restype, argtypes) for every function the binding uses.
-_FUNCTIONS = {
+_FUNCTIONS: Dict[str, Tuple[Any, List[Any]]] = {
     # common.h
     "ds_version": (c_int, []),
     "ds_version_string": (c_char_p, []),
@@ -233,13 +247,14 @@ _FUNCTIONS = {
 class _Pending(threading.local):
     """The exception a Python callback raised, per thread: the C call that
     ran the callback returns in the same thread, which re-raises it."""
-    exc = None
+    exc: Optional[BaseException] = None
 
 
 pending = _Pending()
 
 
-def take_pending():
+def take_pending() -> Optional[BaseException]:
+    """The pending exception of this thread's callback (cleared), or None."""
     exc = pending.exc
     pending.exc = None
     return exc
@@ -249,14 +264,15 @@ class Library:
     """The loaded library with its functions declared (attributes named as
     the C functions)."""
 
-    def __init__(self, path):
+    def __init__(self, path: str) -> None:
+        """Load the library at ``path`` and declare its functions."""
         try:
             self.dll = ctypes.CDLL(path)
         except OSError as e:
             raise LibraryNotFoundError("cannot load libdieselsim from %r: %s%s"
                                        % (path, e, _HOW)) from None
         self.path = path
-        missing = []
+        missing: List[str] = []
         for name, (restype, argtypes) in _FUNCTIONS.items():
             try:
                 fn = getattr(self.dll, name)
@@ -269,8 +285,8 @@ class Library:
         if missing:
             raise VersionError("%s lacks %s: it is not the libdieselsim this binding needs "
                                "(%s or later)" % (path, ", ".join(missing), _req_text()))
-        self.version_number = self.ds_version()
-        self.version = self.ds_version_string().decode()
+        self.version_number: int = self.ds_version()
+        self.version: str = self.ds_version_string().decode()
         major, number = self.version_number // 10000, self.version_number
         req = REQUIRED_VERSION[0] * 10000 + REQUIRED_VERSION[1] * 100 + REQUIRED_VERSION[2]
         if major != REQUIRED_VERSION[0] or number < req:
@@ -278,13 +294,17 @@ class Library:
                                "version of the same major%s"
                                % (path, self.version, _req_text(), _HOW))
 
-    def check_plain(self, status):
+    def __getattr__(self, name: str) -> Any:
+        # The ds_* functions are set in __init__; this only types them.
+        raise AttributeError(name)
+
+    def check_plain(self, status: int) -> None:
         """Raise for a failing status of a call without a handle."""
         if status != 0:
             raise error_for_status(status, self.ds_status_str(status).decode())
 
 
-def _req_text():
+def _req_text() -> str:
     return "%d.%d.%d" % REQUIRED_VERSION
 
 
@@ -293,10 +313,10 @@ _HOW = ("; set DIESELSIM_LIBRARY to the full path of libdieselsim.so (e.g. "
         "(meson install -C build)")
 
 _lock = threading.Lock()
-_lib = None
+_lib: Optional[Library] = None
 
 
-def _candidates():
+def _candidates() -> Tuple[List[str], bool]:
     env = os.environ.get("DIESELSIM_LIBRARY")
     if env:
         return [env], True
@@ -316,7 +336,7 @@ def _candidates():
                 if os.path.exists(p):
                     return [p], False
     root = os.path.normpath(os.path.join(here, "..", "..", ".."))
-    paths = []
+    paths: List[str] = []
     try:
         builds = sorted(n for n in os.listdir(root) if n.startswith("build"))
     except OSError:
@@ -331,9 +351,9 @@ def _candidates():
     return paths, False
 
 
-def load(path=None):
-    """Load the library (once; later calls return the same one).  ``path``
-    overrides the search on the first call."""
+def load(path: Optional[str] = None) -> Library:
+    """Load the library (once; later calls return the same one) and return
+    it.  ``path`` overrides the search on the first call."""
     global _lib
     with _lock:
         if _lib is not None:
@@ -352,5 +372,6 @@ def load(path=None):
         return _lib
 
 
-def lib():
+def lib() -> Library:
+    """The loaded library (loaded on first use)."""
     return _lib if _lib is not None else load()

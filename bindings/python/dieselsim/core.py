@@ -7,19 +7,33 @@ engine's cylinders, drivetrain, governor, ...) and to its callback thunks,
 so the C side can never call a freed callback and objects may be dropped
 in any order; the C objects are reference-counted themselves.
 """
+from __future__ import annotations
+
 import array
 import ctypes
 import operator
 import os
+import warnings
 import weakref
 from ctypes import byref, c_double, c_int, c_void_p
+from typing import (TYPE_CHECKING, Any, Callable, Dict, Iterable, List, Mapping, Optional,
+                    Sequence, Tuple, TypeVar, Union)
 
 from . import _lib
 from ._lib import (FUEL_FN, LOAD_FN, LOG_FN, OBSERVER_FN, SAMPLE_FN, CylinderOptions,
                    RunOptionsStruct, TurbochargerOptions, lib)
-from .enums import (CylinderValue, EngineValue, LogLevel,
-                    ManifoldKind, ManifoldValue, SolverStat, TurboValue, WastegateValue)
+from .enums import (CylinderValue, EngineCycle, EngineValue, LogLevel, ManifoldKind,
+                    ManifoldValue, Port, SolverStat, TurboPort, TurboValue, WastegatePort,
+                    WastegateValue)
 from .errors import StateError, UnknownNameError, error_for_status
+
+if TYPE_CHECKING:  # pragma: no cover
+    import numpy
+    import pandas
+
+#: A path accepted by the library's file functions.
+PathLike = Union[str, bytes, "os.PathLike[str]", "os.PathLike[bytes]"]
+_H = TypeVar("_H", bound="_Handle")
 
 __all__ = [
     "Context", "Manifold", "Cylinder", "RunOptions", "Drivetrain", "Governor", "Turbocharger",
@@ -27,38 +41,38 @@ __all__ = [
 ]
 
 
-def _real(x, what="value"):
+def _real(x: Any, what: str = "value") -> float:
     """A float from a real number; strings and None are refused."""
     if isinstance(x, (str, bytes, bytearray)) or x is None:
         raise TypeError("%s must be a real number, not %s" % (what, type(x).__name__))
     return float(x)
 
 
-def _int(x, what="value"):
+def _int(x: Any, what: str = "value") -> int:
     try:
         return operator.index(x)
     except TypeError:
         raise TypeError("%s must be an integer, not %s" % (what, type(x).__name__)) from None
 
 
-def _doubles(seq, what):
+def _doubles(seq: Iterable[Any], what: str) -> Tuple[Any, int]:
     if isinstance(seq, (str, bytes)):
         raise TypeError("%s must be a sequence of numbers" % what)
     values = [_real(v, what) for v in seq]
     return (c_double * max(len(values), 1))(*values), len(values)
 
 
-def _text(b):
+def _text(b: Optional[bytes]) -> str:
     return b.decode("utf-8", "replace") if b is not None else ""
 
 
-def _store_exception(exc):
+def _store_exception(exc: BaseException) -> None:
     """Called in a callback thunk: keep the first exception of the run."""
     if _lib.pending.exc is None:
         _lib.pending.exc = exc
 
 
-def _raise_pending(message):
+def _raise_pending(message: Optional[str]) -> None:
     exc = _lib.take_pending()
     if exc is not None:
         if hasattr(exc, "add_note") and message:
@@ -68,10 +82,17 @@ def _raise_pending(message):
 
 class _Handle:
     """Base of the handles.  Not created directly."""
-    _free = None        # name of ds_*_free
-    _last_error = None  # name of ds_*_last_error
+    _free = ""          # name of ds_*_free
+    _last_error = ""    # name of ds_*_last_error
+    _ptr: int
+    _owned: bool
+    _ctx: Optional["Context"]
+    _refs: Dict[Any, Any]
+    _sure: Dict[Any, Any]
+    _holders: List["weakref.ReferenceType[_Handle]"]
+    _thunks: Dict[str, Any]
 
-    def _adopt(self, ptr, ctx):
+    def _adopt(self, ptr: int, ctx: Optional["Context"]) -> None:
         self._ptr = ptr
         self._owned = True
         self._ctx = ctx        # the context's Python object (its log thunk)
@@ -82,7 +103,7 @@ class _Handle:
         self._finalizer = weakref.finalize(self, getattr(lib(), self._free), ptr)
 
     # -- lifetime -----------------------------------------------------------
-    def close(self):
+    def close(self) -> None:
         """Drop this handle's reference to the C object (once; later calls do
         nothing).  Objects wired to it keep their own references: an engine
         keeps using a closed cylinder, and the cylinder stays readable
@@ -91,19 +112,18 @@ class _Handle:
             self._owned = False
             self._finalizer()
 
-    def __enter__(self):
+    def __enter__(self: _H) -> _H:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: Any) -> None:
         self.close()
-        return False
 
     @property
-    def closed(self):
+    def closed(self) -> bool:
         """True once the handle can no longer be used."""
         return not self._valid()
 
-    def _valid(self):
+    def _valid(self) -> bool:
         if getattr(self, "_owned", False):
             return True
         for ref in getattr(self, "_holders", ()):
@@ -112,12 +132,12 @@ class _Handle:
                 return True
         return False
 
-    def _h(self):
+    def _h(self) -> int:
         if not self._valid():
             raise StateError("%s is closed" % type(self).__name__)
         return self._ptr
 
-    def _hold(self, slot, obj, sure=True):
+    def _hold(self, slot: Any, obj: "_Handle", sure: bool = True) -> None:
         self._refs[slot] = obj
         if sure:
             self._sure[slot] = obj
@@ -126,16 +146,16 @@ class _Handle:
         else:
             self._sure.pop(slot, None)
 
-    def _release(self, slot):
+    def _release(self, slot: Any) -> None:
         self._refs.pop(slot, None)
         self._sure.pop(slot, None)
 
     # -- errors -------------------------------------------------------------
-    def last_error(self):
+    def last_error(self) -> str:
         """The message of the last failed call on this handle ("" if none)."""
         return _text(getattr(lib(), self._last_error)(self._h()))
 
-    def _check(self, status):
+    def _check(self, status: int) -> None:
         msg = None
         if status != 0:
             msg = _text(getattr(lib(), self._last_error)(self._ptr))
@@ -143,12 +163,12 @@ class _Handle:
         if status != 0:
             raise error_for_status(status, msg)
 
-    def _get(self, fn, *args):
+    def _get(self, fn: Any, *args: Any) -> float:
         out = c_double()
         self._check(fn(self._h(), *args, byref(out)))
-        return out.value
+        return float(out.value)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         state = "closed" if self.closed else "0x%x" % self._ptr
         return "<dieselsim.%s %s>" % (type(self).__name__, state)
 
@@ -159,27 +179,36 @@ class Context(_Handle):
     _free = "ds_context_free"
     _last_error = "ds_context_last_error"
 
-    def __init__(self, log=None, max_level=LogLevel.WARNING):
+    def __init__(self, log: Optional[Callable[[Union[LogLevel, int], str], None]] = None,
+                 max_level: Union[LogLevel, int] = LogLevel.WARNING) -> None:
+        """A new context; ``log`` (optional) is installed as with
+        set_log_handler()."""
         out = c_void_p()
         lib().check_plain(lib().ds_context_new(byref(out)))
-        self._adopt(out.value, None)
+        self._adopt(int(out.value or 0), None)
         if log is not None:
             self.set_log_handler(log, max_level)
 
-    def set_log_handler(self, fn, max_level=LogLevel.WARNING):
-        """Install ``fn(level: LogLevel, message: str)``; None removes it."""
+    def set_log_handler(self, fn: Optional[Callable[[Union[LogLevel, int], str], None]],
+                        max_level: Union[LogLevel, int] = LogLevel.WARNING) -> None:
+        """Install ``fn(level: LogLevel, message: str)`` for the messages up
+        to ``max_level`` (a LogLevel); None removes it.  An exception it
+        raises is re-raised by the call that logged."""
         if fn is None:
             thunk = LOG_FN()
         else:
-            def call(level, message, _user):
+            handler = fn
+
+            def call(level: int, message: Optional[bytes], _user: Any) -> None:
                 if _lib.pending.exc is not None:
                     return
+                lvl: Union[LogLevel, int]
                 try:
                     lvl = LogLevel(level)
                 except ValueError:
                     lvl = level
                 try:
-                    fn(lvl, _text(message))
+                    handler(lvl, _text(message))
                 except BaseException as e:  # re-raised by the call that logged
                     _store_exception(e)
             thunk = LOG_FN(call)
@@ -187,29 +216,30 @@ class Context(_Handle):
                                                      _int(max_level, "max_level"), None))
         self._thunks["log"] = thunk
 
-    def _new_ptr(self, fn_name, *args):
+    def _new_ptr(self, fn_name: str, *args: Any) -> int:
         """Call ds_*_new(&out, ctx, *args); the new pointer."""
         out = c_void_p()
         self._check(getattr(lib(), fn_name)(byref(out), self._h(), *args))
-        return out.value
+        return int(out.value or 0)
 
 
-def _context(ctx):
+def _context(ctx: Any) -> Context:
     if not isinstance(ctx, Context):
         raise TypeError("ctx must be a dieselsim.Context, not %s" % type(ctx).__name__)
     return ctx
 
 
-def _init_from_context(self, ctx, fn_name, *args):
+def _init_from_context(self: _Handle, ctx: Context, fn_name: str, *args: Any) -> None:
     """Constructor body of the handles: ds_*_new through the context."""
     self._adopt(_context(ctx)._new_ptr(fn_name, *args), ctx)
 
 
-def _handle_of(obj, cls, what):
+def _handle_of(obj: Any, cls: "type[_Handle]", what: str) -> int:
     if not isinstance(obj, cls):
         raise TypeError("%s must be a dieselsim.%s, not %s"
                         % (what, cls.__name__, type(obj).__name__))
-    return obj._h()
+    h: int = obj._h()
+    return h
 
 
 class Manifold(_Handle):
@@ -218,54 +248,75 @@ class Manifold(_Handle):
     _free = "ds_manifold_free"
     _last_error = "ds_manifold_last_error"
 
-    def __init__(self, ctx, kind=ManifoldKind.PRESCRIBED, pressure=1.0e5,
-                 temperature=298.15, burned_far=0.0, volume=None):
+    def __init__(self, ctx: Context, kind: Union[ManifoldKind, int] = ManifoldKind.PRESCRIBED,
+                 pressure: float = 1.0e5, temperature: float = 298.15, burned_far: float = 0.0,
+                 volume: Optional[float] = None) -> None:
+        """A manifold of ``kind`` with its state: ``pressure`` [Pa],
+        ``temperature`` [K], ``burned_far`` burned-fuel/air ratio [-] (a
+        plenum's initial state); ``volume`` [m^3] of a plenum, as
+        set_volume()."""
         _init_from_context(self, ctx, "ds_manifold_new", _int(kind, "kind"),
                            _real(pressure, "pressure"), _real(temperature, "temperature"),
                            _real(burned_far, "burned_far"))
         if volume is not None:
             self.set_volume(volume)
 
-    def set_state(self, pressure, temperature, burned_far=0.0):
-        """Prescribed state, or a plenum's initial state [Pa, K, -]."""
+    def set_state(self, pressure: float, temperature: float, burned_far: float = 0.0) -> None:
+        """Prescribed state, or a plenum's initial state: pressure [Pa],
+        temperature [K], burned-fuel/air ratio [-]."""
         self._check(lib().ds_manifold_set_state(self._h(), _real(pressure), _real(temperature),
                                                 _real(burned_far)))
 
-    def set_volume(self, volume):
+    def set_volume(self, volume: float) -> None:
         """Volume of a plenum [m^3]."""
         self._check(lib().ds_manifold_set_volume(self._h(), _real(volume, "volume")))
 
-    def set_wall(self, conductance, wall_temperature):
+    def set_wall(self, conductance: float, wall_temperature: float) -> None:
         """Wall heat loss of a plenum: conductance [W/K], wall temperature [K]."""
         self._check(lib().ds_manifold_set_wall(self._h(), _real(conductance),
                                                _real(wall_temperature)))
 
-    def value(self, id):
-        """An instantaneous value (a ManifoldValue)."""
+    def value(self, id: Union[ManifoldValue, int]) -> float:
+        """An instantaneous value (a ManifoldValue): pressure [Pa],
+        temperature [K], burned-fuel/air ratio [-] or mass [kg]."""
         return self._get(lib().ds_manifold_value, _int(id, "id"))
 
-    def get_state(self):
+    def get_state(self) -> Tuple[float, float, float]:
         """(pressure [Pa], temperature [K], burned_far [-])."""
         p, t, f = c_double(), c_double(), c_double()
         self._check(lib().ds_manifold_get_state(self._h(), byref(p), byref(t), byref(f)))
         return p.value, t.value, f.value
 
     @property
-    def pressure(self):
+    def pressure(self) -> float:
+        """The gas pressure now [Pa]."""
         return self.value(ManifoldValue.PRESSURE)
 
     @property
-    def temperature(self):
+    def temperature(self) -> float:
+        """The gas temperature now [K]."""
         return self.value(ManifoldValue.TEMPERATURE)
 
 
 class RunOptions:
     """ds_run_options as a Python object, filled with the library's
-    defaults (ds_run_options_init) and changed by keyword or attribute."""
+    defaults (ds_run_options_init) and changed by keyword or attribute:
+    ``stepper`` (GSL stepper name, default "rkck"), ``rel_tol`` and
+    ``abs_tol`` [-], ``max_step_deg`` [deg], ``max_cycles`` (periodic
+    runs), ``periodic_tol`` [-], ``fixed_step_deg`` [deg] (0: adaptive;
+    > 0: the fixed-step real-time mode)."""
+    stepper: Optional[str]
+    rel_tol: float
+    abs_tol: float
+    max_step_deg: float
+    max_cycles: int
+    periodic_tol: float
+    fixed_step_deg: float
     _names = ("stepper", "rel_tol", "abs_tol", "max_step_deg", "max_cycles", "periodic_tol",
               "fixed_step_deg")
 
-    def __init__(self, **fields):
+    def __init__(self, **fields: Any) -> None:
+        """The defaults, changed by the keyword arguments (field names)."""
         s = RunOptionsStruct()
         lib().check_plain(lib().ds_run_options_init(byref(s), ctypes.sizeof(s)))
         self.stepper = s.stepper.decode() if s.stepper is not None else None
@@ -280,7 +331,7 @@ class RunOptions:
                 raise TypeError("RunOptions has no field %r" % name)
             setattr(self, name, value)
 
-    def _struct(self):
+    def _struct(self) -> RunOptionsStruct:
         s = RunOptionsStruct()
         lib().check_plain(lib().ds_run_options_init(byref(s), ctypes.sizeof(s)))
         if self.stepper is not None:
@@ -295,27 +346,29 @@ class RunOptions:
         s.fixed_step_deg = _real(self.fixed_step_deg, "fixed_step_deg")
         return s
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return "RunOptions(%s)" % ", ".join("%s=%r" % (n, getattr(self, n)) for n in self._names)
 
 
-def cycle_quantity_count():
+def cycle_quantity_count() -> int:
     """Number of cylinder cycle quantities the loaded library knows."""
-    return lib().ds_cycle_quantity_count()
+    n: int = lib().ds_cycle_quantity_count()
+    return n
 
 
-def cycle_quantity_names():
+def cycle_quantity_names() -> List[str]:
     """The library's names of the cycle quantities, indexed by number."""
     return [_text(lib().ds_cycle_quantity_name(i)) for i in range(cycle_quantity_count())]
 
 
-def cycle_quantity_unit(quantity):
-    """Unit text of a cycle quantity (number, CycleQuantity or name)."""
+def cycle_quantity_unit(quantity: Union[int, str]) -> Optional[str]:
+    """Unit text of a cycle quantity (number, CycleQuantity or name), e.g.
+    "g/kWh" for "bsfc"; None for a number the library does not know."""
     u = lib().ds_cycle_quantity_unit(_quantity(quantity))
     return _text(u) if u is not None else None
 
 
-def _quantity(q):
+def _quantity(q: Union[int, str]) -> int:
     if isinstance(q, str):
         names = cycle_quantity_names()
         if q not in names:
@@ -331,7 +384,10 @@ class Cylinder(_Handle):
     _free = "ds_cylinder_free"
     _last_error = "ds_cylinder_last_error"
 
-    def __init__(self, ctx, options=None, **fields):
+    def __init__(self, ctx: Context, options: Optional[CylinderOptions] = None,
+                 **fields: Any) -> None:
+        """A cylinder from ``options`` (or the preset), with ``fields``
+        (CylinderOptions field names, SI units: bore [m], ...) changed."""
         if options is None:
             options = CylinderOptions(**fields)
         elif not isinstance(options, CylinderOptions):
@@ -343,25 +399,28 @@ class Cylinder(_Handle):
             options = copy
         _init_from_context(self, ctx, "ds_cylinder_new", byref(options))
 
-    def get_options(self):
+    def get_options(self) -> CylinderOptions:
         """The options the cylinder was created with (a CylinderOptions)."""
         o = CylinderOptions()
         self._check(lib().ds_cylinder_get_options(self._h(), byref(o)))
         return o
 
-    def connect(self, port, manifold):
+    def connect(self, port: Union[Port, int], manifold: Manifold) -> None:
         """Connect a Port's valves to a Manifold (kept referenced)."""
         port = _int(port, "port")
         self._check(lib().ds_cylinder_connect(self._h(), port,
                                               _handle_of(manifold, Manifold, "manifold")))
         self._hold(("port", port), manifold)
 
-    def set_port_enabled(self, port, enabled):
+    def set_port_enabled(self, port: Union[Port, int], enabled: bool) -> None:
+        """Enable or disable (keep closed) the valves of a Port."""
         self._check(lib().ds_cylinder_set_port_enabled(self._h(), _int(port, "port"),
                                                        1 if enabled else 0))
 
-    def set_flow_coefficients(self, port, l_over_d, cf):
-        """Flow-coefficient table of a port: lifts/diameter and coefficients."""
+    def set_flow_coefficients(self, port: Union[Port, int], l_over_d: Sequence[float],
+                              cf: Sequence[float]) -> None:
+        """Flow-coefficient table of a port: lift/diameter ratios [-] and the
+        discharge coefficients at them [-]."""
         x, n = _doubles(l_over_d, "l_over_d")
         y, m = _doubles(cf, "cf")
         if n != m:
@@ -369,29 +428,43 @@ class Cylinder(_Handle):
         self._check(lib().ds_cylinder_set_flow_coefficients(self._h(), _int(port, "port"), n,
                                                             x, y))
 
-    def set_fuel(self, mass_per_cycle):
-        """Fuel per cycle [kg]."""
+    def set_fuel(self, mass_per_cycle: float) -> None:
+        """Fuel per cycle [kg] (the one way to set it; read it with ``fuel``)."""
         self._check(lib().ds_cylinder_set_fuel(self._h(), _real(mass_per_cycle, "fuel")))
 
-    def get_fuel(self):
+    def get_fuel(self) -> float:
+        """Deprecated: read ``fuel`` [kg]."""
+        warnings.warn("Cylinder.get_fuel() is deprecated: read Cylinder.fuel",
+                      DeprecationWarning, stacklevel=2)
+        return self.fuel
+
+    @property
+    def fuel(self) -> float:
+        """Fuel per cycle [kg]; set it with set_fuel() (assigning is
+        deprecated)."""
         return self._get(lib().ds_cylinder_get_fuel)
 
-    fuel = property(get_fuel, set_fuel, doc="fuel per cycle [kg]")
+    @fuel.setter
+    def fuel(self, mass_per_cycle: float) -> None:
+        warnings.warn("assigning Cylinder.fuel is deprecated: call Cylinder.set_fuel()",
+                      DeprecationWarning, stacklevel=2)
+        self.set_fuel(mass_per_cycle)
 
-    def set_observer(self, fn):
-        """Per-step observer ``fn(cylinder, crank_deg, time)``; a true return
-        value stops the run (StateError), an exception stops it and is
-        re-raised.  None removes it."""
+    def set_observer(self, fn: Optional[Callable[["Cylinder", float, float], Any]]) -> None:
+        """Per-step observer ``fn(cylinder, crank angle [deg], time [s])``; a
+        true return value stops the run (CallbackError), an exception stops
+        it and is re-raised.  None removes it."""
         if fn is None:
             thunk = OBSERVER_FN()
         else:
             me = weakref.ref(self)
+            observer = fn
 
-            def call(_cyl, crank_deg, time, _user):
+            def call(_cyl: Any, crank_deg: float, time: float, _user: Any) -> int:
                 if _lib.pending.exc is not None:
                     return 1
                 try:
-                    return 1 if fn(me(), crank_deg, time) else 0
+                    return 1 if observer(me(), crank_deg, time) else 0  # type: ignore[arg-type]
                 except BaseException as e:
                     _store_exception(e)
                     return 1
@@ -399,30 +472,34 @@ class Cylinder(_Handle):
         self._check(lib().ds_cylinder_set_observer(self._h(), thunk, None))
         self._thunks["observer"] = thunk
 
-    def run_periodic(self, speed_rpm, options=None):
-        """Run alone at constant speed to a periodic steady state; returns the
-        number of cycles computed.  ``options``: a RunOptions or None."""
+    def run_periodic(self, speed_rpm: float, options: Optional[RunOptions] = None) -> int:
+        """Run alone at constant speed [rpm] to a periodic steady state;
+        returns the number of cycles computed.  ``options``: a RunOptions
+        or None (the defaults)."""
         s = options._struct() if options is not None else None
         cycles = c_int()
         self._check(lib().ds_cylinder_run_periodic(self._h(), _real(speed_rpm, "speed_rpm"),
                                                    byref(s) if s is not None else None,
                                                    byref(cycles)))
-        return cycles.value
+        return int(cycles.value)
 
-    def cycle_value(self, quantity):
-        """A result of the last complete cycle: CycleQuantity, number or name."""
+    def cycle_value(self, quantity: Union[int, str]) -> float:
+        """A result of the last complete cycle: CycleQuantity, number or
+        name; its unit is cycle_quantity_unit(quantity) (SI, bsfc [g/kWh])."""
         return self._get(lib().ds_cylinder_cycle_value, _quantity(quantity))
 
-    def cycle_values(self):
-        """Every cycle quantity the library knows, as {name: value}."""
+    def cycle_values(self) -> Dict[str, float]:
+        """Every cycle quantity the library knows, as {name: value}, each in
+        its unit [SI; bsfc g/kWh] as cycle_quantity_unit() says."""
         return {name: self.cycle_value(i) for i, name in enumerate(cycle_quantity_names())}
 
-    def value(self, id):
-        """An instantaneous value (a CylinderValue) at the last accepted step."""
+    def value(self, id: Union[CylinderValue, int]) -> float:
+        """An instantaneous value (a CylinderValue, SI units as listed
+        there: pressure [Pa], temperature [K], ...) at the last accepted step."""
         return self._get(lib().ds_cylinder_value, _int(id, "id"))
 
-    def run_stat(self, stat):
-        """Solver statistic (a SolverStat) of the last run_periodic()."""
+    def run_stat(self, stat: Union[SolverStat, int]) -> float:
+        """Solver statistic (a SolverStat: a count [-]) of the last run_periodic()."""
         return self._get(lib().ds_cylinder_run_stat, _int(stat, "stat"))
 
 
@@ -431,55 +508,68 @@ class Drivetrain(_Handle):
     _free = "ds_drivetrain_free"
     _last_error = "ds_drivetrain_last_error"
 
-    def __init__(self, ctx, engine_inertia):
+    def __init__(self, ctx: Context, engine_inertia: float) -> None:
+        """A drivetrain with the engine's own inertia [kg m^2]."""
         _init_from_context(self, ctx, "ds_drivetrain_new", _real(engine_inertia, "inertia"))
 
-    def set_engine_inertia(self, inertia):
+    def set_engine_inertia(self, inertia: float) -> None:
+        """The engine's inertia (crankshaft, flywheel) [kg m^2]."""
         self._check(lib().ds_drivetrain_set_engine_inertia(self._h(), _real(inertia)))
 
-    def set_load_inertia(self, inertia):
+    def set_load_inertia(self, inertia: float) -> None:
+        """The load's inertia seen at the crankshaft [kg m^2]; replaced by the
+        vehicle's when set_vehicle() is used."""
         self._check(lib().ds_drivetrain_set_load_inertia(self._h(), _real(inertia)))
 
-    def set_vehicle(self, mass, tire_radius, wheel_inertia):
+    def set_vehicle(self, mass: float, tire_radius: float, wheel_inertia: float) -> None:
+        """A vehicle as the load: mass [kg], tire radius [m], wheel inertia
+        [kg m^2], reflected through the gears."""
         self._check(lib().ds_drivetrain_set_vehicle(self._h(), _real(mass), _real(tire_radius),
                                                     _real(wheel_inertia)))
 
-    def set_gears(self, gearbox, final_drive=1.0, transfer_case=1.0):
+    def set_gears(self, gearbox: float, final_drive: float = 1.0,
+                  transfer_case: float = 1.0) -> None:
+        """Gear ratios [-] between the crankshaft and the wheels (allowed
+        during a run: a shift)."""
         self._check(lib().ds_drivetrain_set_gears(self._h(), _real(gearbox), _real(final_drive),
                                                   _real(transfer_case)))
 
     @property
-    def load_inertia(self):
+    def load_inertia(self) -> float:
+        """The load inertia at the crankshaft [kg m^2]."""
         return self._get(lib().ds_drivetrain_get_load_inertia)
 
     @property
-    def engine_inertia(self):
+    def engine_inertia(self) -> float:
+        """The engine's inertia [kg m^2]."""
         return self._get(lib().ds_drivetrain_get_engine_inertia)
 
-    def set_load_torque(self, torque):
+    def set_load_torque(self, torque: float) -> None:
         """Constant load torque [N m]; replaces a schedule or callback."""
         self._check(lib().ds_drivetrain_set_load_torque(self._h(), _real(torque, "torque")))
 
-    def set_load_schedule(self, time, torque):
-        """Load torque against time, linear between points."""
+    def set_load_schedule(self, time: Sequence[float], torque: Sequence[float]) -> None:
+        """Load torque [N m] against time [s], linear between points."""
         t, n = _doubles(time, "time")
         q, m = _doubles(torque, "torque")
         if n != m:
             raise ValueError("time and torque must have the same length")
         self._check(lib().ds_drivetrain_set_load_schedule(self._h(), n, t, q))
 
-    def set_load_callback(self, fn):
+    def set_load_callback(self, fn: Optional[Callable[[float, float], float]]) -> None:
         """Load torque ``fn(omega [rad/s], time [s]) -> torque [N m]``, called
         at every derivative evaluation.  An exception stops the run and is
         re-raised.  None returns to a zero load."""
         if fn is None:
             thunk = LOAD_FN()
         else:
-            def call(omega, time, out, _user):
+            load = fn
+
+            def call(omega: float, time: float, out: Any, _user: Any) -> int:
                 if _lib.pending.exc is not None:
                     return 1
                 try:
-                    out[0] = _real(fn(omega, time), "load torque")
+                    out[0] = _real(load(omega, time), "load torque")
                     return 0
                 except BaseException as e:
                     _store_exception(e)
@@ -488,8 +578,9 @@ class Drivetrain(_Handle):
         self._check(lib().ds_drivetrain_set_load_callback(self._h(), thunk, None))
         self._thunks["load"] = thunk
 
-    def load_torque(self, omega, time):
-        """Evaluate the load torque as a run would."""
+    def load_torque(self, omega: float, time: float) -> float:
+        """The load torque [N m] at crank speed ``omega`` [rad/s] and
+        ``time`` [s], as a run evaluates it."""
         return self._get(lib().ds_drivetrain_load_torque, _real(omega, "omega"),
                          _real(time, "time"))
 
@@ -499,42 +590,53 @@ class Governor(_Handle):
     _free = "ds_governor_free"
     _last_error = "ds_governor_last_error"
 
-    def __init__(self, ctx):
+    def __init__(self, ctx: Context) -> None:
+        """A governor (constant zero fuel until a strategy is set)."""
         _init_from_context(self, ctx, "ds_governor_new")
 
-    def set_constant(self, fuel):
+    def set_constant(self, fuel: float) -> None:
+        """Constant fuel per cylinder per cycle [kg]."""
         self._check(lib().ds_governor_set_constant(self._h(), _real(fuel, "fuel")))
 
-    def set_step(self, t_step, fuel_min, fuel_max):
-        """Strategy A."""
+    def set_step(self, t_step: float, fuel_min: float, fuel_max: float) -> None:
+        """Strategy A: ``fuel_min`` [kg] until ``t_step`` [s], then
+        ``fuel_max`` [kg]."""
         self._check(lib().ds_governor_set_step(self._h(), _real(t_step), _real(fuel_min),
                                                _real(fuel_max)))
 
-    def set_ramp(self, t_start, duration, fuel_min, fuel_max):
-        """Strategy B."""
+    def set_ramp(self, t_start: float, duration: float, fuel_min: float,
+                 fuel_max: float) -> None:
+        """Strategy B: linear from ``fuel_min`` [kg] at ``t_start`` [s] to
+        ``fuel_max`` [kg] over ``duration`` [s]."""
         self._check(lib().ds_governor_set_ramp(self._h(), _real(t_start), _real(duration),
                                                _real(fuel_min), _real(fuel_max)))
 
-    def set_polynomial(self, t_start, duration, fuel_min, fuel_max, coeff):
-        """Strategy C: P(s) = sum coeff[k] s^(k+1)."""
+    def set_polynomial(self, t_start: float, duration: float, fuel_min: float,
+                       fuel_max: float, coeff: Sequence[float]) -> None:
+        """Strategy C: fuel [kg] = fuel_min + (fuel_max - fuel_min) P(s),
+        s = (t - t_start) / duration (times [s]), P(s) = sum coeff[k]
+        s^(k+1) [-]."""
         c, n = _doubles(coeff, "coeff")
         self._check(lib().ds_governor_set_polynomial(self._h(), _real(t_start), _real(duration),
                                                      _real(fuel_min), _real(fuel_max), n, c))
 
-    def set_pi(self, setpoint_rpm, kp, ki, bias):
+    def set_pi(self, setpoint_rpm: float, kp: float, ki: float, bias: float) -> None:
+        """PI all-speed governor: fuel [kg] = bias [kg] + kp [kg/rpm] e + ki
+        [kg/(rpm s)] * integral of e, e = setpoint [rpm] - speed."""
         self._check(lib().ds_governor_set_pi(self._h(), _real(setpoint_rpm), _real(kp),
                                              _real(ki), _real(bias)))
 
-    def set_setpoint(self, setpoint_rpm):
+    def set_setpoint(self, setpoint_rpm: float) -> None:
+        """The PI governor's speed set point [rpm] (allowed during a run)."""
         self._check(lib().ds_governor_set_setpoint(self._h(), _real(setpoint_rpm)))
 
-    def set_callback(self, fn):
+    def set_callback(self, fn: Callable[[float, float], float]) -> None:
         """Fuel ``fn(time [s], rpm) -> fuel [kg]`` at every start of injection;
         the limits still apply.  An exception stops the run and is re-raised."""
         if fn is None:
             raise TypeError("fn must be callable (use set_constant() to go back)")
 
-        def call(time, rpm, out, _user):
+        def call(time: float, rpm: float, out: Any, _user: Any) -> int:
             if _lib.pending.exc is not None:
                 return 1
             try:
@@ -547,22 +649,30 @@ class Governor(_Handle):
         self._check(lib().ds_governor_set_callback(self._h(), thunk, None))
         self._thunks["fuel"] = thunk
 
-    def set_full_load(self, rpm, fuel):
-        """Full-load fuel against speed; empty sequences remove the limit."""
+    def set_full_load(self, rpm: Sequence[float], fuel: Sequence[float]) -> None:
+        """Full-load fuel limit [kg] against speed [rpm]; empty sequences
+        remove the limit."""
         r, n = _doubles(rpm, "rpm")
         f, m = _doubles(fuel, "fuel")
         if n != m:
             raise ValueError("rpm and fuel must have the same length")
         self._check(lib().ds_governor_set_full_load(self._h(), n, r, f))
 
-    def set_full_load_ddc60(self):
+    def set_full_load_ddc60(self) -> None:
+        """The DDC Series 60 full-load curve (1200..2100 rpm, 182 mg = 182e-6
+        kg at 2100 rpm) as set_full_load()."""
         self._check(lib().ds_governor_set_full_load_ddc60(self._h()))
 
-    def set_droop(self, rated_rpm, cutoff_rpm):
+    def set_droop(self, rated_rpm: float, cutoff_rpm: float) -> None:
+        """Speed-droop cut-off: above ``rated_rpm`` [rpm] the fuel falls
+        linearly to zero at ``cutoff_rpm`` [rpm]."""
         self._check(lib().ds_governor_set_droop(self._h(), _real(rated_rpm), _real(cutoff_rpm)))
 
-    def set_smoke_limit(self, min_afr, volumetric_efficiency, displacement, intake):
-        """Smoke limiter on the air of ``intake`` (a Manifold; None removes it)."""
+    def set_smoke_limit(self, min_afr: float, volumetric_efficiency: float,
+                        displacement: float, intake: Optional[Manifold]) -> None:
+        """Smoke limiter: fuel at most the air of ``intake`` (a Manifold;
+        None removes it) at ``volumetric_efficiency`` [-] of
+        ``displacement`` [m^3] over ``min_afr`` [-]."""
         h = None if intake is None else _handle_of(intake, Manifold, "intake")
         self._check(lib().ds_governor_set_smoke_limit(self._h(), _real(min_afr),
                                                       _real(volumetric_efficiency),
@@ -570,8 +680,8 @@ class Governor(_Handle):
         if intake is not None:
             self._hold("smoke", intake, sure=False)
 
-    def fuel(self, time, rpm):
-        """The fuel the governor gives at a time and speed [kg]."""
+    def fuel(self, time: float, rpm: float) -> float:
+        """The fuel [kg] the governor gives at ``time`` [s] and speed [rpm]."""
         return self._get(lib().ds_governor_fuel, _real(time, "time"), _real(rpm, "rpm"))
 
 
@@ -581,7 +691,10 @@ class Turbocharger(_Handle):
     _free = "ds_turbocharger_free"
     _last_error = "ds_turbocharger_last_error"
 
-    def __init__(self, ctx, options=None, **fields):
+    def __init__(self, ctx: Context, options: Optional[TurbochargerOptions] = None,
+                 **fields: Any) -> None:
+        """A turbocharger from ``options`` (or the DDC Series 60 match) with
+        ``fields`` (TurbochargerOptions names, SI units) changed."""
         if options is None:
             options = TurbochargerOptions(**fields)
         elif not isinstance(options, TurbochargerOptions):
@@ -593,32 +706,37 @@ class Turbocharger(_Handle):
             options = copy
         _init_from_context(self, ctx, "ds_turbocharger_new", byref(options))
 
-    def set_surge_limit(self, max_seconds):
+    def set_surge_limit(self, max_seconds: float) -> None:
         """End the run with SurgeError after this much time in surge [s]."""
         self._check(lib().ds_turbocharger_set_surge_limit(self._h(),
                                                           _real(max_seconds, "max_seconds")))
 
-    def set_compressor_map(self, text):
+    def set_compressor_map(self, text: str) -> None:
+        """The compressor map from CSV text (corrected speed [rpm], mass
+        flow [kg/s], pressure ratio [-], efficiency [-]; turbocharger.h)."""
         if not isinstance(text, str):
             raise TypeError("text must be a str")
         self._check(lib().ds_turbocharger_set_compressor_map(self._h(), text.encode()))
 
-    def load_compressor_map(self, path):
+    def load_compressor_map(self, path: PathLike) -> None:
+        """The compressor map from a CSV file (see set_compressor_map())."""
         self._check(lib().ds_turbocharger_load_compressor_map(self._h(), os.fsencode(path)))
 
-    def connect(self, port, manifold):
+    def connect(self, port: Union[TurboPort, int], manifold: Manifold) -> None:
         """Connect a TurboPort to a Manifold (kept referenced)."""
         port = _int(port, "port")
         self._check(lib().ds_turbocharger_connect(self._h(), port,
                                                   _handle_of(manifold, Manifold, "manifold")))
         self._hold(("port", port), manifold)
 
-    def value(self, id):
-        """An instantaneous value (a TurboValue)."""
+    def value(self, id: Union[TurboValue, int]) -> float:
+        """An instantaneous value (a TurboValue): shaft speed [rpm], flows
+        [kg/s], pressure ratio [-], powers [W], temperatures [K], ..."""
         return self._get(lib().ds_turbocharger_value, _int(id, "id"))
 
     @property
-    def speed_rpm(self):
+    def speed_rpm(self) -> float:
+        """The shaft speed now [rpm]."""
         return self.value(TurboValue.SPEED)
 
 
@@ -627,36 +745,44 @@ class Wastegate(_Handle):
     _free = "ds_wastegate_free"
     _last_error = "ds_wastegate_last_error"
 
-    def __init__(self, ctx, max_area):
+    def __init__(self, ctx: Context, max_area: float) -> None:
+        """A wastegate of ``max_area`` [m^2] fully open."""
         _init_from_context(self, ctx, "ds_wastegate_new", _real(max_area, "max_area"))
 
-    def connect(self, port, manifold):
+    def connect(self, port: Union[WastegatePort, int], manifold: Manifold) -> None:
+        """Connect a WastegatePort to a Manifold (kept referenced)."""
         port = _int(port, "port")
         self._check(lib().ds_wastegate_connect(self._h(), port,
                                                _handle_of(manifold, Manifold, "manifold")))
         self._hold(("port", port), manifold)
 
-    def set_actuator(self, sense, open_pressure, span):
+    def set_actuator(self, sense: Manifold, open_pressure: float, span: float) -> None:
+        """Open by the pressure of ``sense``: closed below ``open_pressure``
+        [Pa], fully open ``span`` [Pa] above it."""
         self._check(lib().ds_wastegate_set_actuator(self._h(),
                                                     _handle_of(sense, Manifold, "sense"),
                                                     _real(open_pressure), _real(span)))
         self._hold("sense", sense, sure=False)
 
-    def set_opening(self, u):
+    def set_opening(self, u: float) -> None:
+        """A fixed opening u [-] (0 closed .. 1 fully open); removes the actuator."""
         self._check(lib().ds_wastegate_set_opening(self._h(), _real(u, "u")))
 
-    def value(self, id):
-        """An instantaneous value (a WastegateValue)."""
+    def value(self, id: Union[WastegateValue, int]) -> float:
+        """An instantaneous value (a WastegateValue): opening [-], flow
+        [kg/s] or bypassed mass [kg]."""
         return self._get(lib().ds_wastegate_value, _int(id, "id"))
 
     @property
-    def opening(self):
+    def opening(self) -> float:
+        """The opening now, u [-]."""
         return self.value(WastegateValue.OPENING)
 
 
-def engine_cycle_names():
-    """The library's names of the engine cycle quantities, by number."""
-    names = []
+def engine_cycle_names() -> List[str]:
+    """The library's names of the engine cycle quantities, by number (units
+    in EngineCycle's documentation)."""
+    names: List[str] = []
     while True:
         n = lib().ds_engine_cycle_name(len(names))
         if n is None:
@@ -664,34 +790,144 @@ def engine_cycle_names():
         names.append(_text(n))
 
 
+# Column names of the samples, with their units, as the CSV recorder's
+# (ds_engine_record_csv: time_s, crank_deg, speed_rpm, ..., fuel_mg, p1_bar):
+# name -> (column, factor from the library's SI value).  Pressures are in
+# bar and fuel in mg, as in the CSV file; everything else in SI.
+_ENGINE_COLUMNS: Dict[EngineValue, Tuple[str, float]] = {
+    EngineValue.TIME: ("time_s", 1.0),
+    EngineValue.CRANK_ANGLE: ("crank_deg", 1.0),
+    EngineValue.SPEED: ("speed_rpm", 1.0),
+    EngineValue.OMEGA: ("omega_rad_s", 1.0),
+    EngineValue.ACCELERATION: ("acceleration_rad_s2", 1.0),
+    EngineValue.INDICATED_TORQUE: ("indicated_torque_Nm", 1.0),
+    EngineValue.FRICTION_TORQUE: ("friction_torque_Nm", 1.0),
+    EngineValue.BRAKE_TORQUE: ("brake_torque_Nm", 1.0),
+    EngineValue.LOAD_TORQUE: ("load_torque_Nm", 1.0),
+    EngineValue.FUEL: ("fuel_mg", 1e6),
+    EngineValue.CYCLE: ("cycle", 1.0),
+}
+# Per cylinder N: prefix + N + suffix.
+_CYLINDER_COLUMNS: Dict[CylinderValue, Tuple[str, str, float]] = {
+    CylinderValue.PRESSURE: ("p", "_bar", 1e-5),
+    CylinderValue.TEMPERATURE: ("T", "_K", 1.0),
+    CylinderValue.VOLUME: ("V", "_m3", 1.0),
+    CylinderValue.MASS: ("m", "_kg", 1.0),
+    CylinderValue.BURNED_FAR: ("burned_far", "", 1.0),
+    CylinderValue.BURNED_FRACTION: ("burned_fraction", "", 1.0),
+    CylinderValue.INTAKE_FLOW: ("intake_flow", "_kg_s", 1.0),
+    CylinderValue.EXHAUST_FLOW: ("exhaust_flow", "_kg_s", 1.0),
+    CylinderValue.HEAT_FLOW: ("heat_flow", "_W", 1.0),
+    CylinderValue.TORQUE_GAS: ("torque_gas", "_Nm", 1.0),
+    CylinderValue.TORQUE_INERTIA: ("torque_inertia", "_Nm", 1.0),
+    CylinderValue.INTERNAL_ENERGY: ("internal_energy", "_J", 1.0),
+    CylinderValue.FUEL_BURNED_TOTAL: ("fuel_burned_total", "_kg", 1.0),
+}
+# Per turbocharger K: "tcK_" + name.
+_TURBO_COLUMNS: Dict[TurboValue, Tuple[str, float]] = {
+    TurboValue.SPEED: ("speed_rpm", 1.0),
+    TurboValue.COMPRESSOR_FLOW: ("compressor_flow_kg_s", 1.0),
+    TurboValue.PRESSURE_RATIO: ("pressure_ratio", 1.0),
+    TurboValue.COMPRESSOR_EFFICIENCY: ("compressor_efficiency", 1.0),
+    TurboValue.COMPRESSOR_POWER: ("compressor_power_W", 1.0),
+    TurboValue.COMPRESSOR_OUT_TEMPERATURE: ("compressor_out_T_K", 1.0),
+    TurboValue.DELIVERY_TEMPERATURE: ("delivery_T_K", 1.0),
+    TurboValue.TURBINE_FLOW: ("turbine_flow_kg_s", 1.0),
+    TurboValue.TURBINE_EFFICIENCY: ("turbine_efficiency", 1.0),
+    TurboValue.TURBINE_POWER: ("turbine_power_W", 1.0),
+    TurboValue.BLADE_SPEED_RATIO: ("blade_speed_ratio", 1.0),
+    TurboValue.SURGE: ("surge", 1.0),
+    TurboValue.CHOKE: ("choke", 1.0),
+    TurboValue.COMPRESSOR_MASS: ("compressor_mass_kg", 1.0),
+    TurboValue.TURBINE_MASS: ("turbine_mass_kg", 1.0),
+    TurboValue.SURGE_TIME: ("surge_time_s", 1.0),
+}
+# Per wastegate K: "wgK_" + name.
+_WASTEGATE_COLUMNS: Dict[WastegateValue, Tuple[str, float]] = {
+    WastegateValue.OPENING: ("opening", 1.0),
+    WastegateValue.FLOW: ("flow_kg_s", 1.0),
+    WastegateValue.MASS: ("mass_kg", 1.0),
+}
+# Per named manifold: name + "_" + suffix (the intake's p_bar is the boost).
+_MANIFOLD_COLUMNS: Dict[ManifoldValue, Tuple[str, float]] = {
+    ManifoldValue.PRESSURE: ("p_bar", 1e-5),
+    ManifoldValue.TEMPERATURE: ("T_K", 1.0),
+    ManifoldValue.BURNED_FAR: ("burned_far", 1.0),
+    ManifoldValue.MASS: ("m_kg", 1.0),
+}
+# The 0.1 names (SI values), accepted by Samples.column() with a warning.
+_LEGACY_ENGINE = {v.name.lower(): v for v in EngineValue}
+_LEGACY_CYLINDER = {v.name.lower(): v for v in CylinderValue}
+
+
 class Samples:
     """Samples recorded by Engine.record_samples(): one row per sample, one
-    column per quantity, kept in a flat array.array('d') (row-major)."""
+    column per quantity, kept in a flat array.array('d') (row-major).
+    Column names carry their units as the CSV recorder's do: ``time_s``
+    [s], ``speed_rpm`` [rpm], ``brake_torque_Nm`` [N m], ``fuel_mg`` [mg],
+    ``p1_bar`` [bar] (cylinder 1), ``tc1_speed_rpm`` [rpm] (turbocharger
+    1), ``intake_p_bar`` [bar] (a named manifold, the boost), ...; every
+    value is in the unit its name says."""
 
-    def __init__(self, columns):
-        self.columns = list(columns)
-        self.data = array.array("d")
+    def __init__(self, columns: Sequence[str]) -> None:
+        """Empty samples with these column names."""
+        self.columns: List[str] = list(columns)
+        self.data: "array.array[float]" = array.array("d")
 
-    def __len__(self):
+    def __len__(self) -> int:
+        """The number of rows (samples) [-]."""
         return len(self.data) // len(self.columns)
 
-    def column(self, name):
-        """One column as an array.array('d')."""
+    def column(self, name: str) -> "array.array[float]":
+        """One column, by its name with unit (e.g. ``"speed_rpm"`` [rpm]), as
+        an array.array('d') in that unit.  The names of 0.1 without units
+        (``"speed"``, ``"pressure_1"``) still work, with a
+        DeprecationWarning, and give the library's SI values (Pa, kg)."""
+        if name not in self.columns:
+            legacy = self._legacy(name)
+            if legacy is not None:
+                new, factor = legacy
+                warnings.warn("Samples column %r is deprecated: use %r (in its unit)"
+                              % (name, new), DeprecationWarning, stacklevel=2)
+                values = self.column(new)
+                return array.array("d", (v / factor for v in values)) if factor != 1.0 \
+                    else values
+            raise KeyError("no column %r (columns: %s)" % (name, ", ".join(self.columns)))
         j = self.columns.index(name)
         return self.data[j::len(self.columns)]
 
-    def memoryview(self):
+    def _legacy(self, name: str) -> Optional[Tuple[str, float]]:
+        if name in _LEGACY_ENGINE:
+            col, factor = _ENGINE_COLUMNS[_LEGACY_ENGINE[name]]
+            return (col, factor) if col in self.columns else None
+        base, _, num = name.rpartition("_")
+        if base in _LEGACY_CYLINDER and num.isdigit():
+            prefix, suffix, factor = _CYLINDER_COLUMNS[_LEGACY_CYLINDER[base]]
+            col = "%s%s%s" % (prefix, num, suffix)
+            return (col, factor) if col in self.columns else None
+        return None
+
+    def memoryview(self) -> memoryview:
         """A read-only 2-D memoryview (rows, columns) of the data."""
         m = memoryview(self.data).toreadonly()
         if len(self) == 0:
             return m
         return m.cast("B").cast("d", [len(self), len(self.columns)])
 
-    def numpy(self):
-        """The data as a numpy array of shape (rows, columns) (a copy);
-        needs numpy."""
+    def numpy(self) -> "numpy.ndarray[Any, Any]":
+        """The data as a numpy array of shape (rows, columns) (a copy),
+        columns in the order of ``columns``; needs numpy."""
         import numpy
-        return numpy.array(self.data, dtype=numpy.float64).reshape(len(self), len(self.columns))
+        a: "numpy.ndarray[Any, Any]" = numpy.array(self.data, dtype=numpy.float64)
+        return a.reshape(len(self), len(self.columns))
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """The data as a pandas DataFrame (a copy) with the column names
+        (units in the names); needs pandas (numpy is not needed)."""
+        import pandas
+        n = len(self.columns)
+        return pandas.DataFrame({c: list(self.data[j::n]) for j, c in enumerate(self.columns)},
+                                columns=self.columns)
 
 
 class Engine(_Handle):
@@ -700,34 +936,41 @@ class Engine(_Handle):
     _free = "ds_engine_free"
     _last_error = "ds_engine_last_error"
 
-    def __init__(self, ctx):
+    def __init__(self, ctx: Context) -> None:
+        """An empty engine: add cylinders, a drivetrain, ... then start()."""
         _init_from_context(self, ctx, "ds_engine_new")
-        self._cylinders = []
-        self._turbos = 0
-        self._wastegates = 0
+        self._cylinders: List[Cylinder] = []
+        self._turbos: List[Turbocharger] = []
+        self._wastegates: List[Wastegate] = []
 
     # -- wiring -------------------------------------------------------------
-    def add_cylinder(self, cylinder, firing_delay_deg=0.0):
-        """Add a Cylinder as the next cylinder number (kept referenced)."""
+    def add_cylinder(self, cylinder: Cylinder, firing_delay_deg: float = 0.0) -> None:
+        """Add a Cylinder as the next cylinder number (kept referenced), firing
+        ``firing_delay_deg`` [deg] after cylinder 1 (set_firing_order() sets
+        them all)."""
         h = _handle_of(cylinder, Cylinder, "cylinder")
         self._check(lib().ds_engine_add_cylinder(self._h(), h, _real(firing_delay_deg)))
         self._cylinders.append(cylinder)
         self._hold(("cylinder", len(self._cylinders)), cylinder)
 
-    def set_firing_order(self, order):
-        """Evenly spaced firing in this order of cylinder numbers."""
+    def set_firing_order(self, order: Sequence[int]) -> None:
+        """Evenly spaced firing (720 deg / cylinders apart) in this order of
+        cylinder numbers."""
         vals = [_int(v, "order") for v in order]
         arr = (c_int * max(len(vals), 1))(*vals)
         self._check(lib().ds_engine_set_firing_order(self._h(), len(vals), arr))
 
-    def firing_delay(self, number):
+    def firing_delay(self, number: int) -> float:
+        """The firing delay of cylinder ``number`` after cylinder 1 [deg]."""
         return self._get(lib().ds_engine_get_firing_delay, _int(number, "number"))
 
     @property
-    def cylinder_count(self):
-        return lib().ds_engine_cylinder_count(self._h())
+    def cylinder_count(self) -> int:
+        """The number of cylinders [-]."""
+        n: int = lib().ds_engine_cylinder_count(self._h())
+        return n
 
-    def cylinder(self, number):
+    def cylinder(self, number: int) -> Cylinder:
         """The Cylinder with 1-based ``number``."""
         number = _int(number, "number")
         if not 1 <= number <= len(self._cylinders):
@@ -736,27 +979,53 @@ class Engine(_Handle):
         return self._cylinders[number - 1]
 
     @property
-    def cylinders(self):
+    def cylinders(self) -> Tuple[Cylinder, ...]:
+        """The cylinders, in number order."""
         return tuple(self._cylinders)
 
-    def set_drivetrain(self, drivetrain):
+    def set_drivetrain(self, drivetrain: Drivetrain) -> None:
+        """Set the Drivetrain (inertias and load; kept referenced)."""
         self._check(lib().ds_engine_set_drivetrain(
             self._h(), _handle_of(drivetrain, Drivetrain, "drivetrain")))
         self._hold("drivetrain", drivetrain)
 
-    def add_turbocharger(self, tc):
+    @property
+    def drivetrain(self) -> Optional[Drivetrain]:
+        """The Drivetrain set with set_drivetrain(), or None."""
+        dt: Optional[Drivetrain] = self._refs.get("drivetrain")
+        return dt
+
+    @property
+    def governor(self) -> Optional["Governor"]:
+        """The Governor set with set_governor(), or None."""
+        gov: Optional[Governor] = self._refs.get("governor")
+        return gov
+
+    def add_turbocharger(self, tc: Turbocharger) -> None:
+        """Add a connected Turbocharger (kept referenced; numbered from 1)."""
         self._check(lib().ds_engine_add_turbocharger(
             self._h(), _handle_of(tc, Turbocharger, "turbocharger")))
-        self._turbos += 1
-        self._hold(("turbocharger", self._turbos), tc)
+        self._turbos.append(tc)
+        self._hold(("turbocharger", len(self._turbos)), tc)
 
-    def add_wastegate(self, wg):
+    @property
+    def turbochargers(self) -> Tuple[Turbocharger, ...]:
+        """The turbochargers, in the order added."""
+        return tuple(self._turbos)
+
+    def add_wastegate(self, wg: Wastegate) -> None:
+        """Add a connected Wastegate (kept referenced; numbered from 1)."""
         self._check(lib().ds_engine_add_wastegate(
             self._h(), _handle_of(wg, Wastegate, "wastegate")))
-        self._wastegates += 1
-        self._hold(("wastegate", self._wastegates), wg)
+        self._wastegates.append(wg)
+        self._hold(("wastegate", len(self._wastegates)), wg)
 
-    def set_governor(self, governor):
+    @property
+    def wastegates(self) -> Tuple[Wastegate, ...]:
+        """The wastegates, in the order added."""
+        return tuple(self._wastegates)
+
+    def set_governor(self, governor: Optional[Governor]) -> None:
         """Set the Governor (kept referenced); None removes it."""
         h = None if governor is None else _handle_of(governor, Governor, "governor")
         self._check(lib().ds_engine_set_governor(self._h(), h))
@@ -765,24 +1034,27 @@ class Engine(_Handle):
         else:
             self._hold("governor", governor)
 
-    def set_fuel(self, mass_per_cycle):
+    def set_fuel(self, mass_per_cycle: float) -> None:
+        """Every cylinder's fuel per cycle [kg] (allowed during a run; a
+        governor overrides it)."""
         self._check(lib().ds_engine_set_fuel(self._h(), _real(mass_per_cycle, "fuel")))
 
-    def set_run_options(self, options):
+    def set_run_options(self, options: Optional[RunOptions]) -> None:
         """Integration settings (a RunOptions); None restores the defaults."""
         s = options._struct() if options is not None else None
         self._check(lib().ds_engine_set_run_options(self._h(),
                                                     byref(s) if s is not None else None))
 
-    def set_stall_speed(self, rpm):
+    def set_stall_speed(self, rpm: float) -> None:
+        """Speed below which a run stops with StallError [rpm]."""
         self._check(lib().ds_engine_set_stall_speed(self._h(), _real(rpm, "rpm")))
 
-    def set_overspeed(self, rpm):
+    def set_overspeed(self, rpm: float) -> None:
         """Speed above which a run stops with OverspeedError [rpm]."""
         self._check(lib().ds_engine_set_overspeed(self._h(), _real(rpm, "rpm")))
 
     # -- snapshots ----------------------------------------------------------
-    def save_state(self):
+    def save_state(self) -> bytes:
         """The complete simulation state as bytes (ds_engine_save_state)."""
         size = ctypes.c_size_t()
         self._check(lib().ds_engine_state_size(self._h(), byref(size)))
@@ -790,7 +1062,7 @@ class Engine(_Handle):
         self._check(lib().ds_engine_save_state(self._h(), buf, size.value))
         return buf.raw
 
-    def restore_state(self, snapshot):
+    def restore_state(self, snapshot: Union[bytes, bytearray]) -> None:
         """Restore bytes from save_state(); refused (InvalidArgumentError) for
         an engine wired differently."""
         if not isinstance(snapshot, (bytes, bytearray)):
@@ -799,64 +1071,73 @@ class Engine(_Handle):
         self._check(lib().ds_engine_restore_state(self._h(), buf, len(snapshot)))
 
     # -- running ------------------------------------------------------------
-    def start(self, speed_rpm):
+    def start(self, speed_rpm: float) -> None:
+        """Start the run at ``speed_rpm`` [rpm], time 0 s, crank angle 0 deg."""
         self._check(lib().ds_engine_start(self._h(), _real(speed_rpm, "speed_rpm")))
 
-    def stop(self):
+    def stop(self) -> None:
         """End the run: the components are released and may be rewired or
         changed again; values need a new start()."""
         self._check(lib().ds_engine_stop(self._h()))
 
-    def interrupt(self):
+    def interrupt(self) -> None:
         """Make a running advance_time()/advance_angle() (in another thread)
         raise InterruptError at its next step; safe to call from any thread
         while the engine is alive."""
         self._check(lib().ds_engine_interrupt(self._h()))
 
-    def advance_time(self, dt):
-        """Advance by ``dt`` seconds (the co-simulation step).  The GIL is
+    def advance_time(self, dt: float) -> None:
+        """Advance by ``dt`` [s] (the co-simulation step).  The GIL is
         released while the library integrates."""
         self._check(lib().ds_engine_advance_time(self._h(), _real(dt, "dt")))
 
-    def advance_angle(self, deg):
-        """Advance by ``deg`` degrees of reference crank angle."""
+    def advance_angle(self, deg: float) -> None:
+        """Advance by ``deg`` [deg] of reference crank angle."""
         self._check(lib().ds_engine_advance_angle(self._h(), _real(deg, "deg")))
 
     # -- outputs ------------------------------------------------------------
-    def value(self, id):
-        """An instantaneous value (an EngineValue)."""
+    def value(self, id: Union[EngineValue, int]) -> float:
+        """An instantaneous value (an EngineValue, in the unit listed there:
+        time [s], speed [rpm], torques [N m], fuel [kg], ...)."""
         return self._get(lib().ds_engine_value, _int(id, "id"))
 
     @property
-    def speed_rpm(self):
+    def speed_rpm(self) -> float:
+        """The crankshaft speed now [rpm]."""
         return self.value(EngineValue.SPEED)
 
     @property
-    def time(self):
+    def time(self) -> float:
+        """The simulated time since start() [s]."""
         return self.value(EngineValue.TIME)
 
-    def cycle_value(self, id):
-        """A result of the last complete engine cycle: EngineCycle, number or name."""
+    def cycle_value(self, id: Union[EngineCycle, int, str]) -> float:
+        """A result of the last complete engine cycle: EngineCycle, number or
+        name, in the unit listed at EngineCycle (torques [N m], power [W],
+        bsfc [g/kWh], speeds [rpm], fuel [kg], duration [s])."""
         if isinstance(id, str):
             names = engine_cycle_names()
             if id not in names:
-                    raise UnknownNameError("unknown engine cycle quantity %r" % id)
+                raise UnknownNameError("unknown engine cycle quantity %r" % id)
             id = names.index(id)
         return self._get(lib().ds_engine_cycle_value, _int(id, "id"))
 
-    def cycle_values(self):
-        """Every engine cycle quantity as {name: value}."""
+    def cycle_values(self) -> Dict[str, float]:
+        """Every engine cycle quantity as {name: value}, each in its unit
+        [N m, W, g/kWh, rpm, kg, s] as listed at EngineCycle."""
         return {name: self.cycle_value(i) for i, name in enumerate(engine_cycle_names())}
 
-    def solver_stat(self, stat):
+    def solver_stat(self, stat: Union[SolverStat, int]) -> float:
+        """A solver statistic since start() (a SolverStat: a count [-])."""
         return self._get(lib().ds_engine_solver_stat, _int(stat, "stat"))
 
-    def solver_stats(self):
-        """{name: count} of the SolverStat statistics since start()."""
+    def solver_stats(self) -> Dict[str, float]:
+        """{name: count [-]} of the SolverStat statistics since start()."""
         return {s.name.lower(): self.solver_stat(s) for s in SolverStat}
 
-    def set_sampler(self, fn, interval_deg=1.0):
-        """Call ``fn(engine)`` every ``interval_deg`` of crank angle at the
+    def set_sampler(self, fn: Optional[Callable[["Engine"], Any]],
+                    interval_deg: float = 1.0) -> None:
+        """Call ``fn(engine)`` every ``interval_deg`` [deg] of crank angle at the
         interpolated state; a true return value stops the run
         (CallbackError), an exception stops it and is re-raised.  None
         removes the sampler."""
@@ -864,12 +1145,13 @@ class Engine(_Handle):
             thunk = SAMPLE_FN()
         else:
             me = weakref.ref(self)
+            sampler = fn
 
-            def call(_eng, _user):
+            def call(_eng: Any, _user: Any) -> int:
                 if _lib.pending.exc is not None:
                     return 1
                 try:
-                    return 1 if fn(me()) else 0
+                    return 1 if sampler(me()) else 0  # type: ignore[arg-type]
                 except BaseException as e:
                     _store_exception(e)
                     return 1
@@ -877,40 +1159,79 @@ class Engine(_Handle):
         self._check(lib().ds_engine_set_sampler(self._h(), thunk, _real(interval_deg), None))
         self._thunks["sampler"] = thunk
 
-    def record_samples(self, interval_deg=1.0, values=(EngineValue.TIME, EngineValue.SPEED),
-                       cylinder_values=()):
-        """Install a sampler (replacing any) that records ``values``
-        (EngineValues) and, for every cylinder added so far, ``cylinder_values``
-        (CylinderValues) every ``interval_deg``; returns the Samples,
-        filled as the engine runs."""
+    def record_samples(self, interval_deg: float = 1.0,
+                       values: Sequence[Union[EngineValue, int]] = (EngineValue.TIME,
+                                                                    EngineValue.SPEED),
+                       cylinder_values: Sequence[Union[CylinderValue, int]] = (),
+                       turbo_values: Sequence[Union[TurboValue, int]] = (),
+                       wastegate_values: Sequence[Union[WastegateValue, int]] = (),
+                       manifolds: Optional[Mapping[str, Manifold]] = None,
+                       manifold_values: Sequence[Union[ManifoldValue, int]] = (
+                           ManifoldValue.PRESSURE, ManifoldValue.TEMPERATURE),
+                       ) -> Samples:
+        """Install a sampler (replacing any) that records, every
+        ``interval_deg`` [deg], ``values`` (EngineValues), for every
+        cylinder added so far ``cylinder_values`` (CylinderValues), for
+        every turbocharger and wastegate added so far ``turbo_values`` and
+        ``wastegate_values``, and for each manifold of ``manifolds`` (name
+        -> Manifold, e.g. ``{"intake": im}`` for the boost)
+        ``manifold_values``; returns the Samples, filled as the engine
+        runs.  Columns are named with their units (see Samples): e.g.
+        ``time_s``, ``speed_rpm``, ``p1_bar``, ``tc1_speed_rpm``,
+        ``tc1_pressure_ratio``, ``intake_p_bar``."""
         ev = [EngineValue(v) for v in values]
         cv = [CylinderValue(v) for v in cylinder_values]
+        tv = [TurboValue(v) for v in turbo_values]
+        wv = [WastegateValue(v) for v in wastegate_values]
+        mv = [ManifoldValue(v) for v in manifold_values] if manifolds else []
+        named = [(n, _handle_of(m, Manifold, "manifold")) for n, m in (manifolds or {}).items()]
         cyls = [c._ptr for c in self._cylinders]
-        cols = [v.name.lower() for v in ev]
-        cols += ["%s_%d" % (v.name.lower(), n) for n in range(1, len(cyls) + 1) for v in cv]
+        turbos = [t._ptr for t in self._turbos]
+        gates = [w._ptr for w in self._wastegates]
+        cols = [_ENGINE_COLUMNS[v][0] for v in ev]
+        for n in range(1, len(cyls) + 1):
+            for v in cv:
+                prefix, suffix, _f = _CYLINDER_COLUMNS[v]
+                cols.append("%s%d%s" % (prefix, n, suffix))
+        cols += ["tc%d_%s" % (k, _TURBO_COLUMNS[v][0])
+                 for k in range(1, len(turbos) + 1) for v in tv]
+        cols += ["wg%d_%s" % (k, _WASTEGATE_COLUMNS[v][0])
+                 for k in range(1, len(gates) + 1) for v in wv]
+        cols += ["%s_%s" % (name, _MANIFOLD_COLUMNS[v][0]) for name, _h in named for v in mv]
+        if len(set(cols)) != len(cols):
+            raise ValueError("record_samples: repeated columns %s" % cols)
+        # (function, handle, id, factor) per column, in column order.
+        L = lib()
+        plan: List[Tuple[Any, int, int, float]] = []
+        plan += [(L.ds_engine_value, 0, int(v), _ENGINE_COLUMNS[v][1]) for v in ev]
+        plan += [(L.ds_cylinder_value, c, int(v), _CYLINDER_COLUMNS[v][2])
+                 for c in cyls for v in cv]
+        plan += [(L.ds_turbocharger_value, t, int(v), _TURBO_COLUMNS[v][1])
+                 for t in turbos for v in tv]
+        plan += [(L.ds_wastegate_value, w, int(v), _WASTEGATE_COLUMNS[v][1])
+                 for w in gates for v in wv]
+        plan += [(L.ds_manifold_value, h, int(v), _MANIFOLD_COLUMNS[v][1])
+                 for _n, h in named for v in mv]
         samples = Samples(cols)
         out = c_double()
         ref = byref(out)
-        L = lib()
         append = samples.data.append
+        engine_fn = L.ds_engine_value
 
-        def record(eng):
+        def record(eng: "Engine") -> None:
             h = eng._ptr
-            for v in ev:
-                st = L.ds_engine_value(h, v, ref)
+            for fn, handle, vid, factor in plan:
+                st = fn(h if fn is engine_fn else handle, vid, ref)
                 if st != 0:
                     raise error_for_status(st, _text(L.ds_engine_last_error(h)))
-                append(out.value)
-            for c in cyls:
-                for v in cv:
-                    L.ds_cylinder_value(c, v, ref)
-                    append(out.value)
+                append(out.value * factor if factor != 1.0 else out.value)
         self.set_sampler(record, interval_deg)
         return samples
 
-    def record_csv(self, path, interval_deg=1.0):
-        """Write samples to a CSV file (see ds_engine_record_csv); None closes it."""
+    def record_csv(self, path: Optional[PathLike], interval_deg: float = 1.0) -> None:
+        """Write samples to a CSV file every ``interval_deg`` [deg] (columns
+        time_s, crank_deg, speed_rpm, torque_Nm, load_torque_Nm, fuel_mg,
+        p1_bar ...; see ds_engine_record_csv); None closes it."""
         p = None if path is None else os.fsencode(path)
         self._check(lib().ds_engine_record_csv(self._h(), p,
                                                _real(interval_deg, "interval_deg")))
-

@@ -50,7 +50,8 @@ class ManifoldKind(IntEnum):
 
 
 class ManifoldValue(IntEnum):
-    """ds_manifold_value_id (manifold.h)."""
+    """ds_manifold_value_id (manifold.h): PRESSURE [Pa], TEMPERATURE [K],
+    BURNED_FAR burned-fuel/air ratio [-], MASS of a plenum [kg]."""
     PRESSURE = 0
     TEMPERATURE = 1
     BURNED_FAR = 2
@@ -71,7 +72,12 @@ class Port(IntEnum):
 
 
 class CycleQuantity(IntEnum):
-    """ds_cycle_quantity (cylinder.h); ``name.lower()`` is the library's name."""
+    """ds_cycle_quantity (cylinder.h); ``name.lower()`` is the library's
+    name.  Units (also ``cycle_quantity_unit()``): mean effective pressures
+    [Pa], torques [N m], powers [W], BSFC and ISFC [g/kWh], efficiencies
+    and fractions [-], masses [kg], pressure [Pa], angles and durations
+    [deg], temperature [K], ignition delay [s], energies and enthalpies [J],
+    CYCLE_INDEX and FIRED counts [-]."""
     IMEP_GROSS = 0
     IMEP_NET = 1
     PMEP = 2
@@ -114,7 +120,11 @@ class CycleQuantity(IntEnum):
 
 
 class CylinderValue(IntEnum):
-    """ds_cylinder_value_id (cylinder.h)."""
+    """ds_cylinder_value_id (cylinder.h): PRESSURE [Pa], TEMPERATURE [K],
+    VOLUME [m^3], MASS [kg], BURNED_FAR [-], BURNED_FRACTION [-],
+    INTAKE_FLOW and EXHAUST_FLOW into the cylinder [kg/s], HEAT_FLOW into
+    the gas [W], TORQUE_GAS and TORQUE_INERTIA [N m], INTERNAL_ENERGY [J],
+    FUEL_BURNED_TOTAL [kg].  In Samples columns pressures are in [bar]."""
     PRESSURE = 0
     TEMPERATURE = 1
     VOLUME = 2
@@ -139,7 +149,11 @@ class TurboPort(IntEnum):
 
 
 class TurboValue(IntEnum):
-    """ds_turbo_value_id (turbocharger.h)."""
+    """ds_turbo_value_id (turbocharger.h): SPEED [rpm], COMPRESSOR_FLOW and
+    TURBINE_FLOW [kg/s], PRESSURE_RATIO [-], efficiencies [-], powers [W],
+    COMPRESSOR_OUT_TEMPERATURE and DELIVERY_TEMPERATURE [K],
+    BLADE_SPEED_RATIO [-], SURGE and CHOKE flags [0/1], masses since start
+    [kg], SURGE_TIME [s]."""
     SPEED = 0
     COMPRESSOR_FLOW = 1
     PRESSURE_RATIO = 2
@@ -165,14 +179,17 @@ class WastegatePort(IntEnum):
 
 
 class WastegateValue(IntEnum):
-    """ds_wastegate_value_id (wastegate.h)."""
+    """ds_wastegate_value_id (wastegate.h): OPENING u [-], FLOW [kg/s],
+    MASS bypassed since start [kg]."""
     OPENING = 0
     FLOW = 1
     MASS = 2
 
 
 class EngineValue(IntEnum):
-    """ds_engine_value_id (engine.h)."""
+    """ds_engine_value_id (engine.h): TIME [s], CRANK_ANGLE [deg], SPEED
+    [rpm], OMEGA [rad/s], ACCELERATION [rad/s^2], torques [N m], FUEL per
+    cylinder per cycle [kg] (Samples: [mg]), CYCLE count [-]."""
     TIME = 0
     CRANK_ANGLE = 1
     SPEED = 2
@@ -187,7 +204,9 @@ class EngineValue(IntEnum):
 
 
 class EngineCycle(IntEnum):
-    """ds_engine_cycle_id (engine.h); ``name.lower()`` is the library's name."""
+    """ds_engine_cycle_id (engine.h); ``name.lower()`` is the library's
+    name.  Units: torques [N m], BRAKE_POWER [W], BSFC [g/kWh], speeds
+    [rpm], FUEL of all cylinders in the cycle [kg], DURATION [s]."""
     BRAKE_TORQUE = 0
     INDICATED_TORQUE = 1
     FRICTION_TORQUE = 2

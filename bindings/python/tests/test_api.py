@@ -105,6 +105,39 @@ class TestOptions(unittest.TestCase):
         with self.assertRaises(ds.UnknownNameError) as cm:
             eng.set_run_options(ds.RunOptions(stepper="euler"))
         self.assertIn("euler", str(cm.exception))
+        self.assertEqual(cm.exception.status, ds.Status.ERR_UNKNOWN_NAME)
+
+    def test_errors_raised_by_the_binding_carry_their_status(self):
+        rig = build_engine()
+        with self.assertRaises(ds.UnknownNameError) as cm:
+            rig.eng.cycle_value("no_such_quantity")
+        self.assertEqual(cm.exception.status, ds.Status.ERR_UNKNOWN_NAME)
+        self.assertIn("ERR_UNKNOWN_NAME", str(cm.exception))
+        with self.assertRaises(ds.UnknownNameError) as cm:
+            rig.eng.cylinder(1).cycle_value("no_such_quantity")
+        self.assertEqual(cm.exception.status, ds.Status.ERR_UNKNOWN_NAME)
+        d = ds.Drivetrain(ds.Context(), 4.0)
+        d.close()
+        with self.assertRaises(ds.StateError) as cm2:
+            d.set_load_torque(1.0)
+        self.assertEqual(cm2.exception.status, ds.Status.ERR_STATE)
+        # Every class but LibraryNotFoundError (no library, no status) has one.
+        for name in ds.__all__:
+            cls = getattr(ds, name)
+            if isinstance(cls, type) and issubclass(cls, ds.DieselSimError) \
+                    and cls not in (ds.DieselSimError, ds.LibraryNotFoundError):
+                self.assertIsInstance(cls("x").status, ds.Status, name)
+
+    def test_one_way_to_set_the_fuel(self):
+        rig = build_engine()
+        c = rig.eng.cylinder(1)
+        c.set_fuel(30e-6)
+        self.assertEqual(c.fuel, 30e-6)
+        with self.assertWarns(DeprecationWarning):
+            c.fuel = 31e-6
+        self.assertEqual(c.fuel, 31e-6)
+        with self.assertWarns(DeprecationWarning):
+            self.assertEqual(c.get_fuel(), 31e-6)
 
 
 class TestBadArguments(unittest.TestCase):
@@ -199,7 +232,7 @@ class TestSingleCylinder(unittest.TestCase):
         c = ds.Cylinder(ctx)
         c.connect(ds.Port.INTAKE, im)
         c.connect(ds.Port.EXHAUST, em)
-        c.fuel = 182e-6
+        c.set_fuel(182e-6)
         self.assertEqual(c.fuel, 182e-6)
         n = c.run_periodic(2100.0, ds.RunOptions(stepper="rkf45"))
         self.assertGreater(n, 1)

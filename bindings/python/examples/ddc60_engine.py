@@ -30,7 +30,9 @@ class Ddc60:
     """The engine and what it is wired to; close() frees them in the order
     of the C example's ddc60_close()."""
 
-    def __init__(self, air, load_inertia):
+    def __init__(self, air, load_inertia, cylinder_options=None):
+        """``cylinder_options``: a ds.CylinderOptions for the six cylinders
+        (default: the preset)."""
         self.ctx = ds.Context()
         self.eng = self.dt = self.ambient = self.intake = self.exhaust = None
         self.tc = self.wg = None
@@ -46,7 +48,7 @@ class Ddc60:
             self.exhaust = ds.Manifold(ctx, ds.ManifoldKind.PLENUM, 1.05e5, 700.0, 0.02,
                                        volume=EXHAUST_VOLUME)
         self.eng = ds.Engine(ctx)
-        options = ds.CylinderOptions()
+        options = ds.CylinderOptions() if cylinder_options is None else cylinder_options
         for _ in range(6):
             c = ds.Cylinder(ctx, options)
             c.connect(ds.Port.INTAKE, self.intake)

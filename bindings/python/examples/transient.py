@@ -40,6 +40,7 @@ class Cli:
         self.t_end = t_end
         self.load_inertia = load_inertia
         self.turbo = False
+        self.friction_scale = 1.0  # CylinderOptions.friction_scale [-] (the Monte Carlo's)
 
 
 def parse_common(c, argv, i):
@@ -91,7 +92,10 @@ def update_manifolds(d, fuel_min, fuel_max):
 def open_engine(c):
     """The engine for a study; with the prescribed air path the manifolds
     start at the 600 rpm input."""
-    d = ddc.Ddc60(ddc.TURBO if c.turbo else ddc.PRESCRIBED, HOLD_INERTIA)
+    options = None
+    if c.friction_scale != 1.0:
+        options = ds.CylinderOptions(friction_scale=c.friction_scale)
+    d = ddc.Ddc60(ddc.TURBO if c.turbo else ddc.PRESCRIBED, HOLD_INERTIA, options)
     try:
         if not c.turbo:
             p_im, t_im, p_em, t_em = boost(0.0)

@@ -29,8 +29,34 @@ if get_option('examples')
   py_env.set('DS_EXAMPLE_RAMP_LOAD', ramp_load.full_path())
   py_depends += [fueling_step, ramp_load]
 endif
-foreach t : ['api', 'lifetime', 'callbacks', 'results', 'threads', 'snapshot', 'examples']
+foreach t : ['api', 'lifetime', 'callbacks', 'results', 'threads', 'snapshot', 'examples',
+             'docstrings']
   test('python_' + t, py, args: ['-m', 'unittest', '-v', 'test_' + t],
        workdir: meson.current_source_dir() / 'tests', env: py_env, depends: py_depends,
        suite: 'python', timeout: 300)
 endforeach
+
+# What needs Debian's Python and its packages (tests/run-tests.sh installs
+# them): the sweeps on Dask (python3-distributed, python3-pandas,
+# python3-tqdm), `mypy --strict` (Debian's mypy) and the offline install
+# into a fresh venv (python3-venv, python3-setuptools, python3-wheel).
+debian_py = find_program('/usr/bin/python3', required: false)
+if debian_py.found()
+  test('python_sweep', debian_py, args: ['-m', 'unittest', '-v', 'test_sweep'],
+       workdir: meson.current_source_dir() / 'tests', env: py_env, depends: py_depends,
+       suite: 'python', timeout: 600)
+  test('python_torque_curve', debian_py, args: ['-m', 'unittest', '-v', 'test_sweep_examples'],
+       workdir: meson.current_source_dir() / 'tests', env: py_env, depends: py_depends,
+       suite: 'python', timeout: 600)
+  test('python_venv_install', find_program('tests/check-venv-install.sh'),
+       args: [debian_py.full_path(), meson.current_source_dir(), py_shared.full_path()],
+       depends: py_depends, suite: 'python', timeout: 300)
+endif
+mypy = find_program('mypy', required: false)
+if mypy.found()
+  test('python_mypy', mypy,
+       args: ['--strict', '--config-file', meson.current_source_dir() / 'pyproject.toml',
+              '--cache-dir', meson.current_build_dir() / 'mypy_cache',
+              meson.current_source_dir() / 'dieselsim'],
+       workdir: meson.current_source_dir(), suite: 'python', timeout: 300)
+endif

@@ -13,6 +13,15 @@ project(
 )
 
 cc = meson.get_compiler('c')
+
+# As a subproject, 'auto' means off: no tests, fuzzers, benchmarks,
+# examples or docs in the parent's build and `meson test`.
+is_subproject = meson.is_subproject()
+tests_opt = get_option('tests').disable_auto_if(is_subproject)
+docs_opt = get_option('docs').disable_auto_if(is_subproject)
+build_examples = get_option('examples') == 'true' or (get_option('examples') == 'auto'
+                                                      and not is_subproject)
+
 add_project_arguments(
   '-D_DEFAULT_SOURCE',
   cc.get_supported_arguments('-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes',
@@ -35,6 +44,8 @@ if get_option('bundle_gsl')
     ],
     compile_args: ['-DDS_BUNDLED_GSL'],
   )
+  gsl_static_archive = run_command(cc.cmd_array(), '-print-file-name=libgsl.a',
+                                   check: true).stdout().strip()
 else
   gsl_dep = dependency('gsl')
 endif
@@ -43,7 +54,12 @@ inc = include_directories('include')
 
 subdir('lib')
 
-dieselsim_dep = declare_dependency(link_with: libdieselsim, include_directories: inc)
+# The prelinked static archive holds GSL; its users link the rest.
+dieselsim_dep = declare_dependency(
+  link_with: libdieselsim,
+  include_directories: inc,
+  dependencies: prelink_static ? [cc.find_library('gslcblas'), m_dep, thread_dep] : [],
+)
 meson.override_dependency('dieselsim', dieselsim_dep)
 
 install_subdir('include/dieselsim', install_dir: get_option('includedir'))
@@ -53,23 +69,37 @@ install_subdir('include/dieselsim', install_dir: get_option('includedir'))
 # the shared libgslcblas stays outside; otherwise GSL comes from gsl.pc.
 # The private lists are written out because pkg.generate() would copy the
 # static libgsl.a path of the bundled build into Libs.private.
-# (A static libdieselsim.a does not contain GSL: it needs -lgsl too.)
+# (A static libdieselsim.a contains its GSL, lib/prelink-static.sh; the
+# plain archive of default_library=both does not and needs -lgsl.)
 gsl_libs_private = []
 if get_option('bundle_gsl')
-  gsl_libs_private = get_option('default_library') == 'shared' ? ['-lgslcblas'] : ['-lgsl', '-lgslcblas']
+  # static: libdieselsim.a holds its GSL too (prelink-static.sh); 'both':
+  # the plain archive of the objects, which needs -lgsl.
+  gsl_libs_private = get_option('default_library') == 'both' ? ['-lgsl', '-lgslcblas'] : ['-lgslcblas']
 endif
 pkg = import('pkgconfig')
+# The uninstalled file (meson-uninstalled/dieselsim-uninstalled.pc, for
+# PKG_CONFIG_PATH=BUILD/meson-uninstalled) points into the build and source
+# trees through the two dieselsim_* variables; installed, they are the
+# standard directories.
 pkg.generate(
   name: 'dieselsim',
   description: 'Transient multi-cylinder turbocharged DI diesel engine simulation',
   version: meson.project_version(),
   filebase: 'dieselsim',
-  libraries: ['-L${libdir}', '-ldieselsim'],
+  libraries: ['-L${dieselsim_libdir}', '-ldieselsim'],
+  extra_cflags: ['-I${dieselsim_includedir}'],
+  subdirs: [],
+  variables: {'dieselsim_libdir': '${libdir}', 'dieselsim_includedir': '${includedir}'},
+  uninstalled_variables: {
+    'dieselsim_libdir': meson.current_build_dir() / 'lib',
+    'dieselsim_includedir': meson.current_source_dir() / 'include',
+  },
   requires_private: get_option('bundle_gsl') ? [] : ['gsl'],
   libraries_private: gsl_libs_private + ['-lm', '-pthread'],
 )
 
-if get_option('examples')
+if build_examples
   subdir('examples')
 endif
 
@@ -77,6 +107,6 @@ subdir('bindings/python')
 
 subdir('docs')
 
-if get_option('tests').allowed()
+if tests_opt.allowed()
   subdir('tests')
 endif

@@ -53,8 +53,13 @@ libdieselsim_sources = files(
 libinc = include_directories('.', 'physics')
 version_script = meson.current_source_dir() / 'dieselsim.map'
 
+# A static build with bundled GSL: the objects are built as an internal
+# archive and prelink-static.sh makes libdieselsim.a of them and of the GSL
+# members they use, exporting only the version script's ds_* symbols.
+prelink_static = get_option('default_library') == 'static' and get_option('bundle_gsl')
+
 libdieselsim = library(
-  'dieselsim',
+  prelink_static ? 'dieselsim_objects' : 'dieselsim',
   libdieselsim_sources,
   dissociation_table,
   include_directories: [inc, libinc],
@@ -66,13 +71,27 @@ libdieselsim = library(
   dependencies: [gsl_dep, m_dep, thread_dep],
   version: meson.project_version(),
   soversion: meson.project_version().split('.')[0],
-  install: true,
+  install: not prelink_static,
 )
+libdieselsim_objects = libdieselsim
+if prelink_static
+  libdieselsim = custom_target(
+    'libdieselsim.a',
+    input: libdieselsim_objects,
+    output: 'libdieselsim.a',
+    command: [find_program('prelink-static.sh'), '@OUTPUT@', '@INPUT@', gsl_static_archive,
+              version_script, find_program('ld'), find_program('objcopy'),
+              find_program('ar')],
+    depend_files: version_script,
+    install: true,
+    install_dir: get_option('libdir'),
+  )
+endif
 
 # Unit tests reach the hidden internals through a static copy of the same objects.
 libdieselsim_internal = static_library(
   'dieselsim_internal',
-  objects: libdieselsim.extract_all_objects(recursive: true),
+  objects: libdieselsim_objects.extract_all_objects(recursive: true),
 )
 dieselsim_internal_dep = declare_dependency(
   link_with: libdieselsim_internal,

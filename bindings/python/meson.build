@@ -14,7 +14,7 @@ if get_option('python').enabled()
 endif
 
 # ctypes needs the shared library.
-if not get_option('tests').allowed() or get_option('default_library') == 'static'
+if not tests_opt.allowed() or get_option('default_library') == 'static'
   subdir_done()
 endif
 py_shared = get_option('default_library') == 'both' ? libdieselsim.get_shared_lib() : libdieselsim
@@ -23,7 +23,7 @@ py_env.set('DIESELSIM_LIBRARY', py_shared.full_path())
 py_env.set('PYTHONPATH', meson.current_source_dir())
 py_env.set('PYTHONDONTWRITEBYTECODE', '1')
 py_depends = [py_shared]
-if get_option('examples')
+if build_examples
   # The C transient examples, for the byte-for-byte comparison of the CSV.
   py_env.set('DS_EXAMPLE_FUELING_STEP', fueling_step.full_path())
   py_env.set('DS_EXAMPLE_RAMP_LOAD', ramp_load.full_path())

@@ -8,3 +8,6 @@ test('install_pkgconfig', find_program('check-install.sh'),
 test('subproject', find_program('check-subproject.sh'),
      args: [src_root, meson_prog.full_path(), get_option('bundle_gsl') ? 'true' : 'false'],
      suite: 'install', timeout: 300)
+test('uninstalled_pkgconfig', find_program('check-uninstalled-pc.sh'),
+     args: [meson.project_build_root(), ' '.join(cc.cmd_array())],
+     depends: libdieselsim, suite: 'install', timeout: 120)

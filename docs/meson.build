@@ -2,10 +2,13 @@
 # meson setup -Ddocs=enabled, then meson compile -C build docs; it lands in
 # build/docs/api/html and is installed under share/doc/dieselsim.
 doxygen = find_program('doxygen', required: docs_opt)
+dot = find_program('dot', required: false)
 doxyfile_conf = configuration_data({
   'VERSION': meson.project_version(),
   'SRCDIR': meson.project_source_root(),
   'OUTPUT': meson.current_build_dir() / 'api',
+  'WARN_LOGFILE': meson.current_build_dir() / 'doxygen-warnings.log',
+  'HAVE_DOT': dot.found() ? 'YES' : 'NO',
 })
 doxyfile = configure_file(input: 'Doxyfile.in', output: 'Doxyfile', configuration: doxyfile_conf)
 if doxygen.found() and docs_opt.allowed()

@@ -44,3 +44,6 @@ endif
 # Every public function and parameter documented (doxygen: types, fields, values).
 test('api_docs', python3, args: [files('check-api-docs.py'), abi_headers], suite: 'abi')
 test('doxygen', find_program('check-doxygen.sh'), args: [doxyfile], suite: 'abi')
+# The HTML reference itself builds cleanly, without Graphviz too, README as main page.
+test('doxygen_build', find_program('check-doxygen-build.sh'), args: [doxyfile], suite: 'abi',
+     timeout: 120)

@@ -118,3 +118,7 @@ test('return_lists', find_program('python3'),
      args: [files('check-return-lists.py'), status_probe.full_path(),
             src_root / 'include' / 'dieselsim'],
      depends: status_probe, suite: 'abi', timeout: 120)
+
+# Every cross-reference of the documentation resolves (links, file references, page names).
+test('doc_links', find_program('python3'), args: [files('check-doc-links.py'), src_root],
+     suite: 'lint')

@@ -48,9 +48,10 @@ if debian_py.found()
   test('python_torque_curve', debian_py, args: ['-m', 'unittest', '-v', 'test_sweep_examples'],
        workdir: meson.current_source_dir() / 'tests', env: py_env, depends: py_depends,
        suite: 'python', timeout: 600)
+  # (suite install: a packaging test, not one of the library under the sanitizers)
   test('python_venv_install', find_program('tests/check-venv-install.sh'),
        args: [debian_py.full_path(), meson.current_source_dir(), py_shared.full_path()],
-       depends: py_depends, suite: 'python', timeout: 300)
+       depends: py_depends, suite: 'install', timeout: 300)
 endif
 mypy = find_program('mypy', required: false)
 if mypy.found()
@@ -58,5 +59,5 @@ if mypy.found()
        args: ['--strict', '--config-file', meson.current_source_dir() / 'pyproject.toml',
               '--cache-dir', meson.current_build_dir() / 'mypy_cache',
               meson.current_source_dir() / 'dieselsim'],
-       workdir: meson.current_source_dir(), suite: 'python', timeout: 300)
+       workdir: meson.current_source_dir(), suite: 'lint', timeout: 300)
 endif

@@ -30,4 +30,6 @@ ctx = dieselsim.Context()
 print("ok: dieselsim %s installed in a fresh venv at %s (library %s)"
       % (dieselsim.__version__, here, dieselsim.version_string()))
 PY
-"$tmp/env/bin/python" -m pip show dieselsim | grep -q '^Version: ' || { echo "FAIL: pip show"; exit 1; }
+# (the whole output first: grep -q would close the pipe on pip)
+shown=$("$tmp/env/bin/python" -m pip show dieselsim)
+grep -q '^Version: ' <<<"$shown" || { echo "FAIL: pip show: $shown"; exit 1; }

@@ -1,4 +1,4 @@
-check_dep = dependency('check', required: get_option('tests'))
+check_dep = dependency('check', required: tests_opt)
 if not check_dep.found()
   subdir_done()
 endif
@@ -122,3 +122,7 @@ test('return_lists', find_program('python3'),
      args: [files('check-return-lists.py'), status_probe.full_path(),
             src_root / 'include' / 'dieselsim'],
      depends: status_probe, suite: 'abi', timeout: 120)
+
+# Every cross-reference of the documentation resolves (links, file references, page names).
+test('doc_links', find_program('python3'), args: [files('check-doc-links.py'), src_root],
+     suite: 'lint')

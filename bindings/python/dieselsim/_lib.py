@@ -101,6 +101,7 @@ class RunOptionsStruct(ctypes.Structure):
         ("size", c_size_t), ("stepper", c_char_p), ("rel_tol", _d), ("abs_tol", _d),
         ("max_step_deg", _d), ("max_cycles", c_int), ("periodic_tol", _d),
         ("fixed_step_deg", _d),  # since 0.2: the real-time mode
+        ("multirate", c_int),  # since 0.2: each cylinder on its own steps
     ]
 
 

@@ -304,7 +304,8 @@ class RunOptions:
     ``stepper`` (GSL stepper name, default "rkck"), ``rel_tol`` and
     ``abs_tol`` [-], ``max_step_deg`` [deg], ``max_cycles`` (periodic
     runs), ``periodic_tol`` [-], ``fixed_step_deg`` [deg] (0: adaptive;
-    > 0: the fixed-step real-time mode)."""
+    > 0: the fixed-step real-time mode), ``multirate`` (1: each cylinder
+    on its own steps where the engine allows it, 0: one step sequence)."""
     stepper: Optional[str]
     rel_tol: float
     abs_tol: float
@@ -312,8 +313,9 @@ class RunOptions:
     max_cycles: int
     periodic_tol: float
     fixed_step_deg: float
+    multirate: int
     _names = ("stepper", "rel_tol", "abs_tol", "max_step_deg", "max_cycles", "periodic_tol",
-              "fixed_step_deg")
+              "fixed_step_deg", "multirate")
 
     def __init__(self, **fields: Any) -> None:
         """The defaults, changed by the keyword arguments (field names)."""
@@ -326,6 +328,7 @@ class RunOptions:
         self.max_cycles = s.max_cycles
         self.periodic_tol = s.periodic_tol
         self.fixed_step_deg = s.fixed_step_deg  # 0: adaptive; > 0: the real-time mode [deg]
+        self.multirate = s.multirate
         for name, value in fields.items():
             if name not in self._names:
                 raise TypeError("RunOptions has no field %r" % name)
@@ -344,6 +347,7 @@ class RunOptions:
         s.max_cycles = _int(self.max_cycles, "max_cycles")
         s.periodic_tol = _real(self.periodic_tol, "periodic_tol")
         s.fixed_step_deg = _real(self.fixed_step_deg, "fixed_step_deg")
+        s.multirate = _int(self.multirate, "multirate")
         return s
 
     def __repr__(self) -> str:
@@ -584,7 +588,7 @@ class Drivetrain(_Handle):
         return self._get(lib().ds_drivetrain_load_torque, _real(omega, "omega"),
                          _real(time, "time"))
 
-    def set_starter(self, speed_rpm, torque):
+    def set_starter(self, speed_rpm: Sequence[float], torque: Sequence[float]) -> None:
         """Starter torque at the crankshaft [N m] against crankshaft speed
         [rpm], linear between points; the last point is the free speed, with
         torque 0."""
@@ -594,11 +598,11 @@ class Drivetrain(_Handle):
             raise ValueError("speed_rpm and torque must have the same length")
         self._check(lib().ds_drivetrain_set_starter(self._h(), n, w, q))
 
-    def set_starter_on(self, on):
+    def set_starter_on(self, on: bool) -> None:
         """Engage (True) or release (False) the starter; allowed during a run."""
         self._check(lib().ds_drivetrain_set_starter_on(self._h(), 1 if on else 0))
 
-    def starter_torque(self, speed_rpm):
+    def starter_torque(self, speed_rpm: float) -> float:
         """The starter's torque [N m] at crankshaft speed ``speed_rpm`` [rpm]
         as a run applies it (0 when off)."""
         return self._get(lib().ds_drivetrain_starter_torque, _real(speed_rpm, "speed_rpm"))

@@ -53,6 +53,9 @@ static void run(const char *stepper, double tol, double max_step, double fixed, 
     if (max_step > 0)
         ro.max_step_deg = max_step;
     ro.fixed_step_deg = fixed;
+    /* the rk8pd reference: one coupled step sequence, independent of the
+     * multirate coupling the default run uses */
+    ro.multirate = strcmp(stepper, "rk8pd") != 0;
     if ((r->rc = ds_engine_set_run_options(d.eng, &ro)) != DS_OK) {
         fprintf(stderr, "bench_realtime: %s\n", ds_engine_last_error(d.eng));
         ddc60_close(&d);

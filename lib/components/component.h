@@ -129,7 +129,7 @@ typedef struct ds_component_ops {
      * DS_RHS_FATAL. */
     int (*derivatives)(void *self, const ds_signals *s, const double *y, double *dy);
     /* Optional operations (NULL: none) are prepare, next_event,
-     * handle_event, state_event, accept_step and data. */
+     * handle_event, state_event, step_limit, accept_step and data. */
     /* The next fixed event strictly after crank angle theta [rad], or
      * INFINITY.  The solver reaches it when the crank angle first passes
      * it going forward (the angle's highest value so far is the
@@ -141,6 +141,10 @@ typedef struct ds_component_ops {
     /* State event function g(x, y): the solver locates where g rises
      * through 0 and then calls handle_event().  NULL or NAN: none active. */
     double (*state_event)(const void *self, const ds_signals *s, const double *y);
+    /* The largest step [rad of x] the component's physics allows from this
+     * state (e.g. a burn's time scale right after ignition), or INFINITY;
+     * the solver caps its next step by the smallest.  NULL: no limit. */
+    double (*step_limit)(const void *self, const ds_signals *s, const double *y);
     /* After every accepted step: outputs, observers.  0 or a ds_status. */
     int (*accept_step)(void *self, const ds_signals *s, const double *y);
     /* The component's error state (for messages). */

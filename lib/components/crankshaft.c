@@ -303,6 +303,15 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
 }
 
 const ds_component_ops ds_crankshaft_ops = {
-    "crankshaft",  op_state_size,   op_state_scale, op_initial_state, NULL,     op_derivatives,
-    op_next_event, op_handle_event, op_state_event, op_accept_step,   op_error, op_data,
+    .kind = "crankshaft",
+    .state_size = op_state_size,
+    .state_scale = op_state_scale,
+    .initial_state = op_initial_state,
+    .derivatives = op_derivatives,
+    .next_event = op_next_event,
+    .handle_event = op_handle_event,
+    .state_event = op_state_event,
+    .accept_step = op_accept_step,
+    .error = op_error,
+    .data = op_data,
 };

@@ -641,6 +641,23 @@ static int op_handle_event(void *self, const ds_signals *s, double *y)
     return ds_ok(&c->err);
 }
 
+/* Right after ignition the premixed burn releases its share within about
+ * K2^(-1/K1) of the normalised duration (where 1 - t^K1 raised to K2
+ * falls away): the first steps of the burn are held to that time scale,
+ * so the stepper does not first try a compression-sized step across the
+ * spike and throw it away. */
+static double op_step_limit(const void *self, const ds_signals *s, const double *y)
+{
+    const ds_cylinder *c = self;
+    const cyl_cycle *q = &c->cyc;
+    (void)y;
+    if (!q->ignited || !(q->watson.beta > 0.0))
+        return INFINITY;
+    const double tp = pow(q->watson.k2, -1.0 / q->watson.k1) * q->watson.duration;
+    const double since = wrap(s->theta + c->phase) - q->soc;
+    return since >= 0.0 && since < tp ? tp : INFINITY;
+}
+
 static double op_state_event(const void *self, const ds_signals *s, const double *y)
 {
     const ds_cylinder *c = self;
@@ -868,9 +885,19 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
 }
 
 const ds_component_ops ds_cylinder_ops = {
-    "cylinder",     op_state_size,  op_state_scale, op_initial_state,
-    op_prepare,     op_derivatives, op_next_event,  op_handle_event,
-    op_state_event, op_accept_step, op_error,       op_data,
+    .kind = "cylinder",
+    .state_size = op_state_size,
+    .state_scale = op_state_scale,
+    .initial_state = op_initial_state,
+    .prepare = op_prepare,
+    .derivatives = op_derivatives,
+    .next_event = op_next_event,
+    .handle_event = op_handle_event,
+    .state_event = op_state_event,
+    .step_limit = op_step_limit,
+    .accept_step = op_accept_step,
+    .error = op_error,
+    .data = op_data,
 };
 
 /* ----- public API ------------------------------------------------------- */

@@ -515,8 +515,15 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
 }
 
 const ds_component_ops ds_governor_ops = {
-    "governor", op_state_size,   op_state_scale, op_initial_state, NULL,     op_derivatives,
-    NULL,       op_handle_event, NULL,           op_accept_step,   op_error, op_data,
+    .kind = "governor",
+    .state_size = op_state_size,
+    .state_scale = op_state_scale,
+    .initial_state = op_initial_state,
+    .derivatives = op_derivatives,
+    .handle_event = op_handle_event,
+    .accept_step = op_accept_step,
+    .error = op_error,
+    .data = op_data,
 };
 
 ds_run_lock *ds_governor_run_lock(ds_governor *g)

@@ -285,6 +285,13 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
 }
 
 const ds_component_ops ds_plenum_ops = {
-    "plenum", op_state_size, op_state_scale, op_initial_state, op_prepare, op_derivatives,
-    NULL,     NULL,          NULL,           op_accept_step,   op_error,   op_data,
+    .kind = "plenum",
+    .state_size = op_state_size,
+    .state_scale = op_state_scale,
+    .initial_state = op_initial_state,
+    .prepare = op_prepare,
+    .derivatives = op_derivatives,
+    .accept_step = op_accept_step,
+    .error = op_error,
+    .data = op_data,
 };

@@ -464,8 +464,14 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
 }
 
 const ds_component_ops ds_turbocharger_ops = {
-    "turbocharger", op_state_size, op_state_scale, op_initial_state, NULL,     op_derivatives,
-    NULL,           NULL,          NULL,           op_accept_step,   op_error, op_data,
+    .kind = "turbocharger",
+    .state_size = op_state_size,
+    .state_scale = op_state_scale,
+    .initial_state = op_initial_state,
+    .derivatives = op_derivatives,
+    .accept_step = op_accept_step,
+    .error = op_error,
+    .data = op_data,
 };
 
 ds_run_lock *ds_turbocharger_run_lock(ds_turbocharger *tc)

@@ -235,8 +235,14 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
 }
 
 const ds_component_ops ds_wastegate_ops = {
-    "wastegate", op_state_size, op_state_scale, op_initial_state, NULL,     op_derivatives,
-    NULL,        NULL,          NULL,           op_accept_step,   op_error, op_data,
+    .kind = "wastegate",
+    .state_size = op_state_size,
+    .state_scale = op_state_scale,
+    .initial_state = op_initial_state,
+    .derivatives = op_derivatives,
+    .accept_step = op_accept_step,
+    .error = op_error,
+    .data = op_data,
 };
 
 ds_run_lock *ds_wastegate_run_lock(ds_wastegate *wg)

@@ -806,6 +806,29 @@ static double x_of_angle(const ds_integrator *in, double theta_t)
     return w > 0 ? in->x + d * (DS_SLOW_OMEGA / w) : INFINITY;
 }
 
+/* The largest step from the present state: max_step, or less where a
+ * component's physics asks for it (step_limit). */
+static double component_step_limit(const ds_integrator *in)
+{
+    const ds_system *sys = in->sys;
+    double h = in->max_step;
+    ds_signals s;
+    int have = 0;
+    for (int i = 0; i < sys->count; i++) {
+        const ds_system_entry *en = &sys->entries[i];
+        if (en->ops->step_limit == NULL)
+            continue;
+        if (!have) {
+            ds_system_signals(sys, in->x, in->y, &s);
+            have = 1;
+        }
+        const double l = en->ops->step_limit(en->self, &s, in->y + en->offset);
+        if (l > 0 && l < h)
+            h = l;
+    }
+    return h;
+}
+
 /* The next fixed event of any component after the watermark. */
 static double next_fixed_event(const ds_integrator *in)
 {
@@ -863,8 +886,8 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
                 break;
             }
             /* Aim the step at the angle target, and at the time target
-             * when it is within reach. */
-            double end = fmin(x_of_angle(in, target), in->x + in->max_step);
+             * when it is within reach; no further than any component allows. */
+            double end = fmin(x_of_angle(in, target), in->x + component_step_limit(in));
             int aimed = 0;
             if (isfinite(t_end)) {
                 double at = x_of_time(in, t_end);

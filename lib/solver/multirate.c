@@ -391,9 +391,13 @@ static ds_error *proxy_error(void *self)
 }
 
 static const ds_component_ops proxy_ops = {
-    "cylinder torque", proxy_size, proxy_scale, proxy_initial, proxy_prepare,
-    proxy_derivatives, NULL,       NULL,        NULL,          NULL,
-    proxy_error,       NULL,
+    .kind = "cylinder torque",
+    .state_size = proxy_size,
+    .state_scale = proxy_scale,
+    .initial_state = proxy_initial,
+    .prepare = proxy_prepare,
+    .derivatives = proxy_derivatives,
+    .error = proxy_error,
 };
 
 /* ----- setup --------------------------------------------------------------- */

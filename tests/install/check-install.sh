@@ -51,7 +51,10 @@ libs=$(echo $(pkg-config --libs dieselsim))
 [ "$libs" = "-L$libdir -ldieselsim" ] || fail "Libs: '$libs'"
 req=$(echo $(pkg-config --print-requires-private dieselsim))
 static=$(echo $(pkg-config --static --libs dieselsim))
-case $static in *.a*) fail "Libs.private names a static archive: $static" ;; esac
+# a token ending in .a (the temporary prefix's own name may hold ".a": mktemp's tmp.XXXXXXXXXX)
+for tok in $static; do
+    case $tok in *.a) fail "Libs.private names a static archive: $static" ;; esac
+done
 if [ "$bundle" = true ]; then
     [ -z "$req" ] || fail "bundled GSL, yet Requires.private: $req"
     case " $static " in *" -lgslcblas "*) ;; *) fail "--static lacks -lgslcblas: $static" ;; esac

@@ -73,6 +73,8 @@ test('snapshot', snapshot_test, env: test_env, protocol: 'tap', suite: 'reliabil
 solver_test = executable('test_solver', 'test_solver.c',
                          dependencies: [dieselsim_dep, check_dep, m_dep])
 test('solver', solver_test, env: test_env, protocol: 'tap', suite: 'solver', timeout: 900)
+cosim_test = executable('test_cosim', 'test_cosim.c', dependencies: [dieselsim_dep, check_dep, m_dep])
+test('cosim', cosim_test, env: test_env, protocol: 'tap', suite: 'engine', timeout: 600)
 zero_speed_test = executable('test_zero_speed', 'test_zero_speed.c',
                              dependencies: [dieselsim_dep, check_dep, m_dep])
 test('zero_speed', zero_speed_test, env: test_env, protocol: 'tap', suite: 'solver',

@@ -256,7 +256,19 @@ typedef enum ds_engine_value_id {
     DS_EV_STARTER_TORQUE = 11,  /**< starter torque at the crankshaft [N m] (since 0.2) */
     DS_EV_MOTION =
         12, /**< 1 turning forward, 0 held at rest, -1 turning backward (since 0.2) */
-    DS_EV_VALUE_COUNT = 13 /**< number of values in this version */
+    /* Step means: over the last ds_engine_advance_time() or
+     * ds_engine_advance_angle() call (since 0.2).  Energy-consistent: the
+     * mean torque is the work over the crank angle, so mean torque x mean
+     * speed [rad/s] x the call's time is the work.  0 before the first
+     * call; inside a sampler, those of the previous call. */
+    DS_EV_STEP_BRAKE_TORQUE =
+        13,                /**< brake work / crank angle over the call [N m] (0 at rest) */
+    DS_EV_STEP_SPEED = 14, /**< crank angle / time over the call [rpm] */
+    DS_EV_STEP_FUEL = 15,  /**< fuel injected by all cylinders during the call [kg] */
+    DS_EV_STEP_WORK = 16,  /**< brake work during the call [J] */
+    DS_EV_WORK_TOTAL = 17, /**< brake work since start [J] (since 0.2) */
+    DS_EV_FUEL_TOTAL = 18, /**< fuel injected since start [kg] (since 0.2) */
+    DS_EV_VALUE_COUNT = 19 /**< number of values in this version */
 } ds_engine_value_id;
 
 /**

@@ -9,6 +9,11 @@
 #define CYCLE     (4.0 * M_PI)
 #define EVENT_EPS 1e-9
 
+double ds_crankshaft_brake_work(const ds_crankshaft *cs, const double *y)
+{
+    return cs->work_done[0] + y[DS_CS_WORK_IND] - y[DS_CS_WORK_FRIC];
+}
+
 double ds_crankshaft_fuel_injected(const ds_crankshaft *cs)
 {
     double f = 0.0;
@@ -45,6 +50,7 @@ static int op_initial_state(void *self, const ds_signals *s, double *y)
     cs->slow = cs->omega0 < DS_SLOW_OMEGA * (1.0 + DS_CS_SLOW_HYSTERESIS);
     cs->running = cs->omega0 >= cs->stall_omega;
     cs->hist.count = cs->hist.head = 0;
+    cs->work_done[0] = cs->work_done[1] = 0.0;
     return DS_OK;
 }
 
@@ -216,6 +222,9 @@ static int op_handle_event(void *self, const ds_signals *s, double *y)
         return DS_OK;
     if (cs->started)
         finish_cycle(cs, s, y);
+    /* the cycle's work joins the totals before its quadratures restart */
+    cs->work_done[0] += y[DS_CS_WORK_IND] - y[DS_CS_WORK_FRIC];
+    cs->work_done[1] += y[DS_CS_WORK_LOAD];
     y[DS_CS_WORK_IND] = y[DS_CS_WORK_FRIC] = y[DS_CS_WORK_LOAD] = 0.0;
     cs->started = 1;
     cs->t_start = s->time;
@@ -296,6 +305,10 @@ static int op_data(void *self, int i, void **ptr, size_t *size)
     case 9:
         *ptr = &cs->hist;
         *size = sizeof cs->hist;
+        return 1;
+    case 10:
+        *ptr = cs->work_done;
+        *size = sizeof cs->work_done;
         return 1;
     default:
         return 0;

@@ -80,6 +80,8 @@ typedef struct ds_crankshaft {
     double result[DS_EC_VALUE_COUNT];
     int have_result;
     ds_cs_history hist;
+    /* brake and load work of the completed engine cycles since the start [J] */
+    double work_done[2];
 } ds_crankshaft;
 
 extern const ds_component_ops ds_crankshaft_ops;
@@ -89,6 +91,10 @@ static inline int ds_cs_history_index(const ds_cs_history *h, int i)
 {
     return (h->head + i) % DS_CS_HISTORY;
 }
+
+/* Brake work (indicated minus friction) since the run began [J], at the
+ * crankshaft's slice y. */
+double ds_crankshaft_brake_work(const ds_crankshaft *cs, const double *y);
 
 /* Fuel injected by all cylinders since the run began [kg]. */
 double ds_crankshaft_fuel_injected(const ds_crankshaft *cs);

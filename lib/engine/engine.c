@@ -34,6 +34,10 @@
 /* Instantaneous engine outputs at the current (or sampled) state. */
 typedef struct engine_out {
     double time, theta, omega, alpha, t_ind, t_fric, t_load, fuel, cycles, t_starter, motion;
+    double work_total, fuel_total; /* since start [J], [kg] */
+    /* means over the last advance call: brake torque [N m], speed [rad/s],
+     * fuel [kg], brake work [J] */
+    double step_torque, step_omega, step_fuel, step_work;
 } engine_out;
 
 typedef struct sampler {
@@ -437,6 +441,8 @@ static int compute_outputs(ds_engine *e, double theta, const double *y)
     double fuel = e->fuel; /* the command a cylinder would latch now */
     if (e->gov != NULL && ds_governor_command(e->gov, y[0], y[w], &fuel) != DS_OK)
         return ds_error_copy(&e->err, ds_governor_error(e->gov));
+    const engine_out prev = e->out;
+    const int cw = e->sys.entries[e->sys.count - 1].offset; /* the crankshaft's slice */
     e->out = (engine_out){y[0],
                           theta,
                           y[w],
@@ -447,7 +453,13 @@ static int compute_outputs(ds_engine *e, double theta, const double *y)
                           fuel,
                           (double)e->cs.cycles,
                           e->cs.t_starter,
-                          (double)e->cs.motion};
+                          (double)e->cs.motion,
+                          ds_crankshaft_brake_work(&e->cs, y + cw),
+                          ds_crankshaft_fuel_injected(&e->cs),
+                          prev.step_torque,
+                          prev.step_omega,
+                          prev.step_fuel,
+                          prev.step_work};
     return DS_OK;
 }
 
@@ -810,6 +822,7 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
     }
     e->dt_revision = ds_drivetrain_revision(e->dt);
     e->started = 1;
+    memset(&e->out, 0, sizeof e->out); /* no step means before the first call */
     rc = compute_outputs(e, 0.0, ds_integrator_state(e->in));
     if (rc != DS_OK) { /* a failed start leaves no run and no locks behind */
         stop_run(e);
@@ -820,8 +833,20 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
     return ds_ok(&e->err);
 }
 
+/* The means over the call that just ended, from the outputs at its start. */
+static void step_means(ds_engine *e, const engine_out *start)
+{
+    engine_out *o = &e->out;
+    const double dtheta = o->theta - start->theta, dt = o->time - start->time;
+    o->step_work = o->work_total - start->work_total;
+    o->step_fuel = o->fuel_total - start->fuel_total;
+    o->step_torque = dtheta != 0.0 ? o->step_work / dtheta : 0.0;
+    o->step_omega = dt > 0.0 ? dtheta / dt : 0.0;
+}
+
 static int advance(ds_engine *e, double theta_end, double t_end)
 {
+    const engine_out start = e->out;
     /* Inputs may have changed since the last call (load, gear, fuel):
      * discard the stepper's history so no old derivative is reused. */
     ds_integrator_reset(e->in);
@@ -834,6 +859,8 @@ static int advance(ds_engine *e, double theta_end, double t_end)
         rc = ds_integrator_advance(e->in, theta_end, t_end, &e->err);
     }
     int rc2 = compute_outputs(e, ds_integrator_theta(e->in), ds_integrator_state(e->in));
+    if (rc2 == DS_OK)
+        step_means(e, &start);
     if (rc != DS_OK)
         return rc;
     return rc2 == DS_OK ? ds_ok(&e->err) : rc2;
@@ -901,7 +928,13 @@ int ds_engine_value(ds_engine *e, int id, double *out)
                                          o->fuel,
                                          o->cycles,
                                          o->t_starter,
-                                         o->motion};
+                                         o->motion,
+                                         o->step_torque,
+                                         o->step_omega * 30.0 / M_PI,
+                                         o->step_fuel,
+                                         o->step_work,
+                                         o->work_total,
+                                         o->fuel_total};
     *out = v[id];
     return DS_OK;
 }

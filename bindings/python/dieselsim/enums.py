@@ -189,7 +189,10 @@ class WastegateValue(IntEnum):
 class EngineValue(IntEnum):
     """ds_engine_value_id (engine.h): TIME [s], CRANK_ANGLE [deg], SPEED
     [rpm], OMEGA [rad/s], ACCELERATION [rad/s^2], torques [N m], FUEL per
-    cylinder per cycle [kg] (Samples: [mg]), CYCLE count [-]."""
+    cylinder per cycle [kg] (Samples: [mg]), CYCLE count [-], STARTER_TORQUE
+    [N m], MOTION (1 forward, 0 at rest, -1 backward); the means over the
+    last advance call STEP_BRAKE_TORQUE [N m], STEP_SPEED [rpm], STEP_FUEL
+    [kg], STEP_WORK [J]; WORK_TOTAL [J] and FUEL_TOTAL [kg] since start."""
     TIME = 0
     CRANK_ANGLE = 1
     SPEED = 2
@@ -203,6 +206,12 @@ class EngineValue(IntEnum):
     CYCLE = 10
     STARTER_TORQUE = 11
     MOTION = 12
+    STEP_BRAKE_TORQUE = 13
+    STEP_SPEED = 14
+    STEP_FUEL = 15
+    STEP_WORK = 16
+    WORK_TOTAL = 17
+    FUEL_TOTAL = 18
 
 
 class EngineCycle(IntEnum):

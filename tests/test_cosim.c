@@ -1,0 +1,104 @@
+/* The co-simulation interface seen from a host: the means over each call
+ * (energy-consistent with the shaft work), against the engine's own
+ * cycle results and the host's view of angle and time. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "dieselsim/dieselsim.h"
+#include "testing.h"
+
+#include "../examples/ddc60_engine.h"
+
+static double value(ds_engine *e, int id)
+{
+    double v = NAN;
+    ck_assert_int_eq(ds_engine_value(e, id, &v), DS_OK);
+    return v;
+}
+
+/* The paper's engine at full-load fuel from 1500 rpm with its load inertia
+ * and a load torque, prescribed manifolds (multirate) or turbocharged. */
+static void open_run(ddc60 *d, ddc60_air_path air)
+{
+    ck_assert_int_eq(ddc60_open(d, air, DDC60_LOAD_INERTIA), DS_OK);
+    ds_engine_set_fuel(d->eng, 120e-6);
+    ds_drivetrain_set_load_torque(d->dt, 600.0);
+    ck_assert_int_eq(ds_engine_start(d->eng, 1500.0), DS_OK);
+    ck_assert_double_eq(value(d->eng, DS_EV_STEP_WORK), 0.0); /* before the first call */
+}
+
+/* Over 1 ms calls: the step means multiply back to the work and the angle
+ * the host sees, and add up to the totals. */
+START_TEST(step_means_are_consistent_with_the_shaft_work)
+{
+    const ddc60_air_path air = _i == 0 ? DDC60_PRESCRIBED : DDC60_TURBO;
+    ddc60 d;
+    open_run(&d, air);
+    const double dt = 1e-3;
+    double work = 0.0, fuel = 0.0, worst_angle = 0.0;
+    double theta0 = value(d.eng, DS_EV_CRANK_ANGLE), t0 = value(d.eng, DS_EV_TIME);
+    for (int k = 0; k < 600; k++) {
+        ck_assert_int_eq(ds_engine_advance_time(d.eng, dt), DS_OK);
+        const double theta = value(d.eng, DS_EV_CRANK_ANGLE), t = value(d.eng, DS_EV_TIME);
+        const double torque = value(d.eng, DS_EV_STEP_BRAKE_TORQUE);
+        const double omega = value(d.eng, DS_EV_STEP_SPEED) * M_PI / 30.0;
+        /* the mean speed is the angle over the time the host sees */
+        const double dtheta = (theta - theta0) * M_PI / 180.0;
+        worst_angle = fmax(worst_angle, fabs(omega * (t - t0) - dtheta) / dtheta);
+        /* mean torque x mean speed x dt is the call's work */
+        const double w = value(d.eng, DS_EV_STEP_WORK);
+        ck_assert_double_eq_tol(torque * omega * (t - t0), w, 1e-9 * fabs(w) + 1e-12);
+        work += torque * omega * (t - t0);
+        fuel += value(d.eng, DS_EV_STEP_FUEL);
+        theta0 = theta;
+        t0 = t;
+    }
+    const double total = value(d.eng, DS_EV_WORK_TOTAL);
+    ck_assert_msg(fabs(work - total) <= 1e-9 * fabs(total), "sum %.12g, total %.12g", work,
+                  total);
+    ck_assert_double_eq_tol(fuel, value(d.eng, DS_EV_FUEL_TOTAL), 1e-15);
+    ck_assert_double_lt(worst_angle, 1e-12);
+    ck_assert_double_gt(total, 0.0);
+    fprintf(stderr, "%s: 600 calls of 1 ms, brake work %.1f J, fuel %.3f g\n",
+            _i == 0 ? "prescribed" : "turbocharged", total, fuel * 1e3);
+    ddc60_close(&d);
+}
+END_TEST
+
+/* A call of exactly one engine cycle: its means are that cycle's results,
+ * which the crankshaft computes on its own (work, mean speed, fuel). */
+START_TEST(a_call_of_one_cycle_gives_the_cycle_results)
+{
+    ddc60 d;
+    open_run(&d, DDC60_PRESCRIBED);
+    for (int c = 0; c < 6; c++) {
+        ck_assert_int_eq(ds_engine_advance_angle(d.eng, 720.0), DS_OK);
+        if (c == 0)
+            continue; /* the first cycle completes at 720 deg after the start */
+        double brake, speed, fuel;
+        ds_engine_cycle_value(d.eng, DS_EC_BRAKE_TORQUE, &brake);
+        ds_engine_cycle_value(d.eng, DS_EC_MEAN_SPEED, &speed);
+        ds_engine_cycle_value(d.eng, DS_EC_FUEL, &fuel);
+        const double w = value(d.eng, DS_EV_STEP_WORK);
+        ck_assert_double_eq_tol(w, brake * 4.0 * M_PI, 1e-9 * fabs(w));
+        ck_assert_double_eq_tol(value(d.eng, DS_EV_STEP_BRAKE_TORQUE), brake,
+                                1e-9 * fabs(brake));
+        ck_assert_double_eq_tol(value(d.eng, DS_EV_STEP_SPEED), speed, 1e-9 * speed);
+        ck_assert_double_eq_tol(value(d.eng, DS_EV_STEP_FUEL), fuel, 1e-15);
+    }
+    ddc60_close(&d);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("cosim");
+    TCase *tc = tcase_create("step_means");
+    tcase_set_timeout(tc, 300);
+    tcase_add_loop_test(tc, step_means_are_consistent_with_the_shaft_work, 0, 2);
+    tcase_add_test(tc, a_call_of_one_cycle_gives_the_cycle_results);
+    suite_add_tcase(s, tc);
+    return testing_run(s);
+}

@@ -35,6 +35,7 @@ libdieselsim_sources = files(
   'core/run_lock.c',
   'engine/csv_writer.c',
   'engine/engine.c',
+  'engine/signal_names.c',
   'physics/combustion.c',
   'physics/equilibrium.c',
   'physics/friction.c',

@@ -124,6 +124,14 @@ test('return_lists', find_program('python3'),
      args: [files('check-return-lists.py'), status_probe.full_path(),
             src_root / 'include' / 'dieselsim'],
      depends: status_probe, suite: 'abi', timeout: 120)
+# Every value's unit as the library names it is the one its header states.
+if get_option('default_library') != 'static'
+  units_lib = get_option('default_library') == 'both' ? libdieselsim.get_shared_lib() : libdieselsim
+  test('signal_units', find_program('python3'),
+       args: [files('check-signal-units.py'), units_lib.full_path(),
+              src_root / 'include' / 'dieselsim'],
+       depends: units_lib, suite: 'abi', timeout: 60)
+endif
 
 # Every cross-reference of the documentation resolves (links, file references, page names).
 test('doc_links', find_program('python3'), args: [files('check-doc-links.py'), src_root],

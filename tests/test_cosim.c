@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "dieselsim/dieselsim.h"
 #include "testing.h"
@@ -92,6 +93,51 @@ START_TEST(a_call_of_one_cycle_gives_the_cycle_results)
 }
 END_TEST
 
+/* Every instantaneous value of every kind has a stable snake_case name,
+ * unique within its kind, and a unit; unknown ids give NULL. */
+START_TEST(every_value_has_a_name_and_a_unit)
+{
+    static const struct {
+        const char *kind;
+        const char *(*name)(int);
+        const char *(*unit)(int);
+        int count;
+    } kinds[] = {
+        {"engine", ds_engine_value_name, ds_engine_value_unit, DS_EV_VALUE_COUNT},
+        {"engine cycle", ds_engine_cycle_name, ds_engine_cycle_unit, DS_EC_VALUE_COUNT},
+        {"cylinder", ds_cylinder_value_name, ds_cylinder_value_unit, DS_CV_VALUE_COUNT},
+        {"cylinder cycle", ds_cycle_quantity_name, ds_cycle_quantity_unit,
+         DS_CYCLE_QUANTITY_COUNT},
+        {"manifold", ds_manifold_value_name, ds_manifold_value_unit, DS_MV_VALUE_COUNT},
+        {"turbocharger", ds_turbocharger_value_name, ds_turbocharger_value_unit,
+         DS_TV_VALUE_COUNT},
+        {"wastegate", ds_wastegate_value_name, ds_wastegate_value_unit, DS_WV_VALUE_COUNT},
+    };
+    int total = 0;
+    for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; k++) {
+        for (int i = 0; i < kinds[k].count; i++) {
+            const char *n = kinds[k].name(i), *u = kinds[k].unit(i);
+            ck_assert_msg(n != NULL && n[0] != '\0', "%s value %d has no name", kinds[k].kind,
+                          i);
+            ck_assert_msg(u != NULL && u[0] != '\0', "%s value %s has no unit", kinds[k].kind,
+                          n);
+            ck_assert_msg(strspn(n, "abcdefghijklmnopqrstuvwxyz0123456789_") == strlen(n),
+                          "%s value name \"%s\" is not snake_case", kinds[k].kind, n);
+            for (int j = 0; j < i; j++)
+                ck_assert_msg(strcmp(n, kinds[k].name(j)) != 0, "%s: \"%s\" twice",
+                              kinds[k].kind, n);
+            total++;
+        }
+        ck_assert_ptr_null(kinds[k].name(kinds[k].count));
+        ck_assert_ptr_null(kinds[k].unit(-1));
+    }
+    ck_assert_str_eq(ds_engine_value_name(DS_EV_SPEED), "speed");
+    ck_assert_str_eq(ds_engine_value_unit(DS_EV_SPEED), "rpm");
+    ck_assert_str_eq(ds_turbocharger_value_unit(DS_TV_SPEED), "rpm");
+    fprintf(stderr, "%d named values with units\n", total);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("cosim");
@@ -99,6 +145,7 @@ int main(void)
     tcase_set_timeout(tc, 300);
     tcase_add_loop_test(tc, step_means_are_consistent_with_the_shaft_work, 0, 2);
     tcase_add_test(tc, a_call_of_one_cycle_gives_the_cycle_results);
+    tcase_add_test(tc, every_value_has_a_name_and_a_unit);
     suite_add_tcase(s, tc);
     return testing_run(s);
 }

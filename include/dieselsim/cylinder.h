@@ -338,6 +338,16 @@ typedef enum ds_cylinder_value_id {
  * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_UNKNOWN_NAME (@p id).
  */
 DS_API int ds_cylinder_value(const ds_cylinder *cyl, int id, double *out);
+/** Stable snake_case name of an instantaneous cylinder value, e.g.
+ * "pressure".  (Since 0.2.)
+ * @param id  a ::ds_cylinder_value_id.
+ * @return a static string; NULL if @p id is unknown. */
+DS_API const char *ds_cylinder_value_name(int id);
+/** Unit of an instantaneous cylinder value as text, e.g. "Pa" ("1" for a
+ * dimensionless value).  (Since 0.2.)
+ * @param id  a ::ds_cylinder_value_id.
+ * @return a static string; NULL if @p id is unknown. */
+DS_API const char *ds_cylinder_value_unit(int id);
 
 /**
  * Solver statistics of the last ds_cylinder_run_periodic().

@@ -282,6 +282,17 @@ typedef enum ds_engine_value_id {
  */
 DS_API int ds_engine_value(ds_engine *eng, int id, double *out);
 
+/** Stable snake_case name of an instantaneous engine value, e.g. "speed"
+ * (the signal list a host builds its variables from).  (Since 0.2.)
+ * @param id  a ::ds_engine_value_id.
+ * @return a static string; NULL if @p id is unknown. */
+DS_API const char *ds_engine_value_name(int id);
+/** Unit of an instantaneous engine value as text, e.g. "rpm" ("1" for a
+ * dimensionless value or a count).  (Since 0.2.)
+ * @param id  a ::ds_engine_value_id.
+ * @return a static string; NULL if @p id is unknown. */
+DS_API const char *ds_engine_value_unit(int id);
+
 /** Results of the last complete engine cycle (720 deg of reference angle). */
 typedef enum ds_engine_cycle_id {
     DS_EC_BRAKE_TORQUE = 0,     /**< mean of indicated - friction torque [N m] */
@@ -313,6 +324,10 @@ DS_API int ds_engine_cycle_value(const ds_engine *eng, int id, double *out);
  * @param id  a ::ds_engine_cycle_id.
  * @return a static string; NULL if @p id is unknown. */
 DS_API const char *ds_engine_cycle_name(int id);
+/** Unit of an engine-cycle value as text, e.g. "g/kWh".  (Since 0.2.)
+ * @param id  a ::ds_engine_cycle_id.
+ * @return a static string; NULL if @p id is unknown. */
+DS_API const char *ds_engine_cycle_unit(int id);
 
 /**
  * Sampler callback (see ds_engine_set_sampler()): called with the engine

@@ -107,6 +107,15 @@ typedef enum ds_manifold_value_id {
  * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_UNKNOWN_NAME (@p id).
  */
 DS_API int ds_manifold_value(const ds_manifold *m, int id, double *out);
+/** Stable snake_case name of a manifold value, e.g. "pressure".  (Since 0.2.)
+ * @param id  a ::ds_manifold_value_id.
+ * @return a static string; NULL if @p id is unknown. */
+DS_API const char *ds_manifold_value_name(int id);
+/** Unit of a manifold value as text, e.g. "Pa" ("1" for a dimensionless
+ * value).  (Since 0.2.)
+ * @param id  a ::ds_manifold_value_id.
+ * @return a static string; NULL if @p id is unknown. */
+DS_API const char *ds_manifold_value_unit(int id);
 
 /**
  * Read the present state (as ds_manifold_value()).  Any out-pointer may

@@ -89,6 +89,15 @@ typedef enum ds_wastegate_value_id {
  * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_UNKNOWN_NAME (@p id).
  */
 DS_API int ds_wastegate_value(const ds_wastegate *wg, int id, double *out);
+/** Stable snake_case name of a wastegate value, e.g. "opening".  (Since 0.2.)
+ * @param id  a ::ds_wastegate_value_id.
+ * @return a static string; NULL if @p id is unknown. */
+DS_API const char *ds_wastegate_value_name(int id);
+/** Unit of a wastegate value as text, e.g. "kg/s" ("1" for a dimensionless
+ * value).  (Since 0.2.)
+ * @param id  a ::ds_wastegate_value_id.
+ * @return a static string; NULL if @p id is unknown. */
+DS_API const char *ds_wastegate_value_unit(int id);
 
 /** Message of the last failed call on @p wg ("" if none). */
 DS_API const char *ds_wastegate_last_error(const ds_wastegate *wg);

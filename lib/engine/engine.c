@@ -957,15 +957,6 @@ int ds_engine_cycle_value(const ds_engine *e, int id, double *out)
     return DS_OK;
 }
 
-const char *ds_engine_cycle_name(int id)
-{
-    static const char *const names[DS_EC_VALUE_COUNT] = {
-        "brake_torque", "indicated_torque", "friction_torque", "load_torque", "brake_power",
-        "bsfc",         "mean_speed",       "speed_min",       "speed_max",   "speed_ripple",
-        "fuel",         "duration"};
-    return id >= 0 && id < DS_EC_VALUE_COUNT ? names[id] : NULL;
-}
-
 int ds_engine_solver_stat(const ds_engine *e, int stat, double *out)
 {
     if (e == NULL)

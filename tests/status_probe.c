@@ -34,7 +34,8 @@ static const char *const status_names[] = {"DS_OK",
                                            "DS_ERR_OVERSPEED",
                                            "DS_ERR_SURGE",
                                            "DS_ERR_INTERRUPTED",
-                                           "DS_ERR_IO"};
+                                           "DS_ERR_IO",
+                                           "DS_ERR_BUDGET"};
 #define N_STATUS ((int)(sizeof status_names / sizeof status_names[0]))
 
 static void status_name(int status, char *buf, size_t size)
@@ -1055,6 +1056,13 @@ static void probe_engine_outputs(void)
           ds_engine_restore_state(e, buf, size));
         free(buf);
     }
+    P(DS_OK, ds_engine_set_call_budget, e, ENG, ds_engine_set_call_budget(e, 10.0, 0.0));
+    P(DS_ERR_BUDGET, ds_engine_advance_time, e, ENG, ds_engine_advance_time(e, 0.1));
+    P(DS_ERR_BUDGET, ds_engine_advance_angle, e, ENG, ds_engine_advance_angle(e, 360.0));
+    P0(DS_ERR_NULL, ds_engine_set_call_budget, ds_engine_set_call_budget(NULL, 0.0, 0.0));
+    P(DS_ERR_INVALID, ds_engine_set_call_budget, e, ENG,
+      ds_engine_set_call_budget(e, -1.0, 0.0));
+    P(DS_OK, ds_engine_set_call_budget, e, ENG, ds_engine_set_call_budget(e, 0.0, 0.0));
     P(DS_OK, ds_engine_interrupt, e, ENG, ds_engine_interrupt(e));
     P0(DS_ERR_NULL, ds_engine_interrupt, ds_engine_interrupt(NULL));
     P(DS_ERR_INTERRUPTED, ds_engine_advance_time, e, ENG, ds_engine_advance_time(e, 1e-3));

@@ -138,6 +138,46 @@ START_TEST(every_value_has_a_name_and_a_unit)
 }
 END_TEST
 
+/* A call with a budget of evaluations stops early with DS_ERR_BUDGET and
+ * the state of its last step; the next call (no budget) lands on the
+ * host's target; the per-call statistics say what each call cost. */
+START_TEST(a_budgeted_call_stops_and_the_next_goes_on)
+{
+    ddc60 d;
+    open_run(&d, _i == 0 ? DDC60_PRESCRIBED : DDC60_TURBO);
+    ck_assert_int_eq(ds_engine_set_call_budget(d.eng, -1.0, 0.0), DS_ERR_INVALID);
+    ck_assert_int_eq(ds_engine_set_call_budget(d.eng, 0.0, 1e7), DS_ERR_INVALID);
+    ck_assert_int_eq(ds_engine_advance_time(d.eng, 0.01), DS_OK);
+    double unbounded;
+    ds_engine_solver_stat(d.eng, DS_STAT_CALL_EVALS, &unbounded);
+    ck_assert_double_gt(unbounded, 50.0);
+    ck_assert_int_eq(ds_engine_set_call_budget(d.eng, 50.0, 0.0), DS_OK);
+    const double t0 = value(d.eng, DS_EV_TIME);
+    ck_assert_int_eq(ds_engine_advance_time(d.eng, 0.5), DS_ERR_BUDGET);
+    ck_assert_ptr_nonnull(strstr(ds_engine_last_error(d.eng), "budget"));
+    double used, steps;
+    ds_engine_solver_stat(d.eng, DS_STAT_CALL_EVALS, &used);
+    ds_engine_solver_stat(d.eng, DS_STAT_CALL_STEPS, &steps);
+    const double t1 = value(d.eng, DS_EV_TIME);
+    /* it stopped after its budget, within one (macro) step of it */
+    ck_assert(t1 > t0 && t1 < t0 + 0.5);
+    ck_assert_double_ge(used, 50.0);
+    ck_assert_double_lt(used, 50.0 + 200.0);
+    ck_assert_double_gt(steps, 0.0);
+    ck_assert(isfinite(value(d.eng, DS_EV_SPEED)));
+    /* the next call goes on and lands on the time the host asked for */
+    ck_assert_int_eq(ds_engine_set_call_budget(d.eng, 0.0, 0.0), DS_OK);
+    const double target = t0 + 0.5;
+    ck_assert_int_eq(ds_engine_advance_time(d.eng, target - t1), DS_OK);
+    ck_assert_double_eq_tol(value(d.eng, DS_EV_TIME), target, 1e-12);
+    /* a time budget: a long call runs out of it */
+    ck_assert_int_eq(ds_engine_set_call_budget(d.eng, 0.0, 1e-3), DS_OK);
+    ck_assert_int_eq(ds_engine_advance_time(d.eng, 100.0), DS_ERR_BUDGET);
+    ck_assert_ptr_nonnull(strstr(ds_engine_last_error(d.eng), "time budget"));
+    ddc60_close(&d);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("cosim");
@@ -146,6 +186,7 @@ int main(void)
     tcase_add_loop_test(tc, step_means_are_consistent_with_the_shaft_work, 0, 2);
     tcase_add_test(tc, a_call_of_one_cycle_gives_the_cycle_results);
     tcase_add_test(tc, every_value_has_a_name_and_a_unit);
+    tcase_add_loop_test(tc, a_budgeted_call_stops_and_the_next_goes_on, 0, 2);
     suite_add_tcase(s, tc);
     return testing_run(s);
 }

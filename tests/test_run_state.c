@@ -208,6 +208,7 @@ ROW(ds_drivetrain_set_load_callback, 0, msg_dt,
 ROW(ds_drivetrain_set_starter, 0, msg_dt,
     ds_drivetrain_set_starter(w->d.dt, 2, starter_w, starter_q))
 ROW(ds_drivetrain_set_starter_on, 0, msg_dt, ds_drivetrain_set_starter_on(w->d.dt, 0))
+ROW(ds_engine_set_call_budget, 0, msg_engine, ds_engine_set_call_budget(w->d.eng, 0.0, 0.0))
 ROW(ds_drivetrain_load_torque, 0, msg_dt,
     ds_drivetrain_load_torque(w->d.dt, 150.0, 0.1, &(double){0}))
 /* engine */
@@ -280,6 +281,7 @@ static const mutator mutators[] = {
     ENTRY(ds_drivetrain_set_load_callback, 0, msg_dt),
     ENTRY(ds_drivetrain_set_starter, 0, msg_dt),
     ENTRY(ds_drivetrain_set_starter_on, 0, msg_dt),
+    ENTRY(ds_engine_set_call_budget, 0, msg_engine),
     ENTRY(ds_drivetrain_load_torque, 0, msg_dt),
     ENTRY(ds_engine_set_fuel, 0, msg_engine),
     ENTRY(ds_engine_set_stall_speed, 0, msg_engine),

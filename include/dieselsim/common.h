@@ -80,7 +80,9 @@ typedef enum ds_status {
     DS_ERR_OVERSPEED = -13,     /**< the engine ran above its overspeed limit */
     DS_ERR_SURGE = -14,       /**< a turbocharger stayed in compressor surge beyond its limit */
     DS_ERR_INTERRUPTED = -15, /**< ds_engine_interrupt() stopped the call (since 0.2) */
-    DS_ERR_IO = -16           /**< a file could not be written (since 0.2) */
+    DS_ERR_IO = -16,          /**< a file could not be written (since 0.2) */
+    DS_ERR_BUDGET =
+        -17 /**< a call's budget (ds_engine_set_call_budget()) ran out (since 0.2) */
 } ds_status;
 
 /**

@@ -220,6 +220,22 @@ DS_API int ds_engine_stop(ds_engine *eng);
  */
 DS_API int ds_engine_interrupt(ds_engine *eng);
 
+/**
+ * A budget for every advance call that follows: a call that has used
+ * @p max_evals derivative evaluations (whole-engine equivalents, as
+ * ::DS_STAT_RHS_EVALS counts them) or @p max_seconds of wall time returns
+ * ::DS_ERR_BUDGET before its next step (with each cylinder on its own
+ * steps: before its next macro step), with the state of the last accepted
+ * step readable; the next call goes on from there.  A host that must not
+ * overrun its frame sets it and reads ::DS_STAT_CALL_EVALS afterwards.
+ * 0 turns either limit off (the default).  Allowed during a run.  (Since 0.2.)
+ * @param eng          the engine.
+ * @param max_evals    evaluations per call (0, or 1..1e12).
+ * @param max_seconds  wall time per call [s] (0, or 1e-6..1e6).
+ * @return ::DS_OK, ::DS_ERR_NULL or ::DS_ERR_INVALID.
+ */
+DS_API int ds_engine_set_call_budget(ds_engine *eng, double max_evals, double max_seconds);
+
 /** Advance by @p dt [s] (1e-9..1e5): the co-simulation step.  Ends exactly
  * at the new time.
  * @return ::DS_OK, ::DS_ERR_NULL, ::DS_ERR_INVALID (@p dt), ::DS_ERR_STATE
@@ -230,7 +246,8 @@ DS_API int ds_engine_interrupt(ds_engine *eng);
  *         asked to stop, or a load or fuel callback gave a non-finite
  *         value), ::DS_ERR_STALL, ::DS_ERR_OVERSPEED,
  *         ::DS_ERR_SURGE, ::DS_ERR_INTERRUPTED, ::DS_ERR_IO (the CSV
- *         recorder could not write). */
+ *         recorder could not write), ::DS_ERR_BUDGET (the call's budget ran
+ *         out; the next call goes on). */
 DS_API int ds_engine_advance_time(ds_engine *eng, double dt);
 
 /** Advance by @p deg [deg] (1e-6..1e9) of reference crank angle.  When the
@@ -387,7 +404,11 @@ typedef enum ds_solver_stat {
                                         prediction (since 0.2) */
     DS_STAT_MULTIRATE_COUPLED = 5, /**< macro steps the whole-engine integrator took instead
                                         (near zero speed, after a failure; since 0.2) */
-    DS_STAT_COUNT = 6              /**< number of statistics in this version */
+    DS_STAT_REJECTED = 6,          /**< trial steps the error control rejected (since 0.2) */
+    DS_STAT_CALL_EVALS = 7,    /**< DS_STAT_RHS_EVALS of the last advance call (since 0.2) */
+    DS_STAT_CALL_STEPS = 8,    /**< DS_STAT_STEPS of the last advance call (since 0.2) */
+    DS_STAT_CALL_REJECTED = 9, /**< DS_STAT_REJECTED of the last advance call (since 0.2) */
+    DS_STAT_COUNT = 10         /**< number of statistics in this version */
 } ds_solver_stat;
 
 /**

@@ -138,12 +138,12 @@ typedef enum ds_turbo_value_id {
  */
 DS_API int ds_turbocharger_value(const ds_turbocharger *tc, int id, double *out);
 /** Stable snake_case name of a turbocharger value, e.g. "speed".  (Since 0.2.)
- * @param id  a ::ds_turbocharger_value_id.
+ * @param id  a ::ds_turbo_value_id.
  * @return a static string; NULL if @p id is unknown. */
 DS_API const char *ds_turbocharger_value_name(int id);
 /** Unit of a turbocharger value as text, e.g. "rpm" ("1" for a
  * dimensionless value or a flag).  (Since 0.2.)
- * @param id  a ::ds_turbocharger_value_id.
+ * @param id  a ::ds_turbo_value_id.
  * @return a static string; NULL if @p id is unknown. */
 DS_API const char *ds_turbocharger_value_unit(int id);
 

@@ -35,7 +35,8 @@ const char *ds_version_string(void)
     X(DS_ERR_OVERSPEED, "the engine overspeeded")                                              \
     X(DS_ERR_SURGE, "a turbocharger compressor surged")                                        \
     X(DS_ERR_INTERRUPTED, "interrupted by ds_engine_interrupt()")                              \
-    X(DS_ERR_IO, "a file could not be written")
+    X(DS_ERR_IO, "a file could not be written")                                                \
+    X(DS_ERR_BUDGET, "the call's budget ran out")
 
 const char *ds_status_str(int status)
 {

@@ -66,6 +66,9 @@ struct ds_engine {
     char stepper[STEPPER_NAME_MAX];
     double stall_rpm;
     double overspeed_rpm;
+    double budget_evals, budget_seconds; /* ds_engine_set_call_budget(); 0: none */
+    double call_start[3],
+        call[3]; /* evaluations, steps, rejected: at the call's start, in it */
     double fuel;
     ds_system sys;
     ds_integrator *in;
@@ -379,6 +382,36 @@ int ds_engine_set_run_options(ds_engine *e, const ds_run_options *opts)
     e->ro = ro;
     e->ro.stepper = e->stepper;
     return ds_ok(&e->err);
+}
+
+int ds_engine_set_call_budget(ds_engine *e, double max_evals, double max_seconds)
+{
+    if (e == NULL)
+        return DS_ERR_NULL;
+    if (!(max_evals == 0.0 || ds_in_range(max_evals, 1.0, 1e12)))
+        return ds_fail(&e->err, DS_ERR_INVALID, "max_evals = %g is neither 0 nor in 1..1e12",
+                       max_evals);
+    if (!(max_seconds == 0.0 || ds_in_range(max_seconds, 1e-6, 1e6)))
+        return ds_fail(&e->err, DS_ERR_INVALID,
+                       "max_seconds = %g is neither 0 nor in 1e-6..1e6", max_seconds);
+    e->budget_evals = max_evals;
+    e->budget_seconds = max_seconds;
+    return ds_ok(&e->err);
+}
+
+/* Work counts since the start: evaluations, steps, rejected trials. */
+static void work_counts(const ds_engine *e, double v[3])
+{
+    v[0] = (double)e->sys.rhs_evals;
+    v[1] = (double)ds_integrator_steps(e->in);
+    v[2] = (double)ds_integrator_rejected(e->in);
+    if (e->mr != NULL) {
+        ds_multirate_stats ms;
+        ds_multirate_get_stats(e->mr, &ms);
+        v[0] += ms.evals;
+        v[1] += (double)ms.steps;
+        v[2] += (double)ms.rejected;
+    }
 }
 
 int ds_engine_set_stall_speed(ds_engine *e, double rpm)
@@ -823,6 +856,7 @@ int ds_engine_start(ds_engine *e, double speed_rpm)
     e->dt_revision = ds_drivetrain_revision(e->dt);
     e->started = 1;
     memset(&e->out, 0, sizeof e->out); /* no step means before the first call */
+    memset(e->call, 0, sizeof e->call);
     rc = compute_outputs(e, 0.0, ds_integrator_state(e->in));
     if (rc != DS_OK) { /* a failed start leaves no run and no locks behind */
         stop_run(e);
@@ -847,6 +881,14 @@ static void step_means(ds_engine *e, const engine_out *start)
 static int advance(ds_engine *e, double theta_end, double t_end)
 {
     const engine_out start = e->out;
+    work_counts(e, e->call_start);
+    const double deadline =
+        e->budget_seconds > 0 ? ds_monotonic_seconds() + e->budget_seconds : 0.0;
+    const double eval_limit = e->budget_evals > 0 ? e->call_start[0] + e->budget_evals : 0.0;
+    ds_integrator_set_budget(
+        e->in, e->budget_evals > 0 ? e->sys.rhs_evals + (long)e->budget_evals : 0, deadline);
+    if (e->mr != NULL)
+        ds_multirate_set_budget(e->mr, eval_limit, deadline);
     /* Inputs may have changed since the last call (load, gear, fuel):
      * discard the stepper's history so no old derivative is reused. */
     ds_integrator_reset(e->in);
@@ -861,6 +903,10 @@ static int advance(ds_engine *e, double theta_end, double t_end)
     int rc2 = compute_outputs(e, ds_integrator_theta(e->in), ds_integrator_state(e->in));
     if (rc2 == DS_OK)
         step_means(e, &start);
+    double now[3];
+    work_counts(e, now);
+    for (int i = 0; i < 3; i++)
+        e->call[i] = now[i] - e->call_start[i];
     if (rc != DS_OK)
         return rc;
     return rc2 == DS_OK ? ds_ok(&e->err) : rc2;
@@ -971,6 +1017,11 @@ int ds_engine_solver_stat(const ds_engine *e, int stat, double *out)
         return ds_fail_query(&e->err, DS_ERR_STATE, "call ds_engine_start() first");
     double v[DS_STAT_COUNT] = {(double)ds_integrator_steps(e->in), (double)e->sys.rhs_evals,
                                (double)ds_integrator_events(e->in)};
+    double counts[3];
+    work_counts(e, counts);
+    v[DS_STAT_REJECTED] = counts[2];
+    for (int i = 0; i < 3; i++)
+        v[DS_STAT_CALL_EVALS + i] = e->call[i];
     if (e->mr != NULL) { /* whole-system equivalents (solver/multirate.h) */
         ds_multirate_stats ms;
         ds_multirate_get_stats(e->mr, &ms);

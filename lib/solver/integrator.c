@@ -6,6 +6,7 @@
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #ifdef DS_BUNDLED_GSL
 #include <pthread.h>
@@ -68,6 +69,9 @@ struct ds_integrator {
     ds_step_fn step_fn; /* ds_integrator_set_step_hook() */
     void *step_user;
     atomic_int *interrupt; /* set by another thread: return at the next step */
+    long eval_limit;       /* ds_integrator_set_budget() */
+    double deadline;
+    long rejected; /* trials the error control rejected */
     long steps;
     long events;
 };
@@ -283,6 +287,36 @@ void ds_integrator_set_step_hook(ds_integrator *in, ds_step_fn fn, void *user)
     in->step_user = user;
 }
 
+double ds_monotonic_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void ds_integrator_set_budget(ds_integrator *in, long eval_limit, double deadline)
+{
+    in->eval_limit = eval_limit;
+    in->deadline = deadline;
+}
+
+int ds_integrator_budget_check(const ds_system *sys, long eval_limit, double deadline,
+                               double theta, double time, ds_error *err)
+{
+    const int evals = eval_limit > 0 && sys->rhs_evals >= eval_limit;
+    if (!evals && !(deadline > 0 && ds_monotonic_seconds() >= deadline))
+        return 0;
+    return ds_fail(err, DS_ERR_BUDGET,
+                   "the call's %s ran out at crank angle %.3f deg, time %.9g s: the state is "
+                   "that of the last accepted step and the next call goes on",
+                   evals ? "evaluation budget" : "time budget", theta * 180.0 / M_PI, time);
+}
+
+long ds_integrator_rejected(const ds_integrator *in)
+{
+    return in->rejected;
+}
+
 void ds_integrator_set_interrupt(ds_integrator *in, atomic_int *flag)
 {
     in->interrupt = flag;
@@ -426,6 +460,7 @@ static int own_step(ds_integrator *in, double x1, ds_error *err)
         if (st == GSL_EBADFUNC)
             return map_gsl(in, st, err);
         if (st != GSL_SUCCESS) { /* a trial stage out of range: a smaller step */
+            in->rejected++;
             h *= 0.5;
             if (h < MIN_STEP)
                 return map_gsl(in, st, err);
@@ -435,6 +470,7 @@ static int own_step(ds_integrator *in, double x1, ds_error *err)
         int adj = gsl_odeiv2_control_hadjust(in->driver->c, in->driver->s, in->y_try, in->yerr,
                                              in->dy_b, &h_new);
         if (adj == GSL_ODEIV_HADJ_DEC && h_new < h) {
+            in->rejected++;
             h = h_new;
             if (h < MIN_STEP)
                 return map_gsl(in, GSL_FAILURE, err);
@@ -876,6 +912,11 @@ int ds_integrator_advance(ds_integrator *in, double theta_end, double t_end, ds_
                              in->y[DS_SYS_THETA] * 180.0 / M_PI, in->y[DS_SYS_TIME]);
                 break;
             }
+            if ((in->eval_limit > 0 || in->deadline > 0) &&
+                (rc = ds_integrator_budget_check(sys, in->eval_limit, in->deadline,
+                                                 in->y[DS_SYS_THETA], in->y[DS_SYS_TIME],
+                                                 err)) != DS_OK)
+                break;
             if (in->steps >= step_limit) {
                 rc = ds_fail(
                     err, DS_ERR_SOLVER,

@@ -69,6 +69,19 @@ typedef void (*ds_step_fn)(void *user, double x_a, double x_b, const double *y_a
                            const double *dy_a, const double *y_b, const double *dy_b);
 void ds_integrator_set_step_hook(ds_integrator *in, ds_step_fn fn, void *user);
 
+/* A budget for the calls that follow: ds_integrator_advance() returns
+ * DS_ERR_BUDGET before a step once the system's evaluation count reaches
+ * eval_limit (0: none) or the monotonic clock reaches deadline [s] (0:
+ * none). */
+void ds_integrator_set_budget(ds_integrator *in, long eval_limit, double deadline);
+/* 0, or DS_ERR_BUDGET with err set, for the present state of a budget. */
+int ds_integrator_budget_check(const ds_system *sys, long eval_limit, double deadline,
+                               double theta, double time, ds_error *err);
+/* The monotonic clock [s]. */
+double ds_monotonic_seconds(void);
+/* Trial steps the error control rejected since the start. */
+long ds_integrator_rejected(const ds_integrator *in);
+
 /* A flag another thread may set: ds_integrator_advance() clears it and
  * returns DS_ERR_INTERRUPTED before its next step (NULL: none). */
 void ds_integrator_set_interrupt(ds_integrator *in, atomic_int *flag);

@@ -153,6 +153,7 @@ struct ds_multirate {
         double h[65]; /* step guesses: cylinders, core */
     } guesses;
     ds_multirate_stats st;
+    double eval_limit, deadline; /* ds_multirate_set_budget() */
 };
 
 /* ----- the prediction ------------------------------------------------- */
@@ -497,9 +498,18 @@ void ds_multirate_reset(ds_multirate *mr)
     mr->core_synced = 0;
 }
 
+void ds_multirate_set_budget(ds_multirate *mr, double eval_limit, double deadline)
+{
+    mr->eval_limit = eval_limit;
+    mr->deadline = deadline;
+}
+
 void ds_multirate_get_stats(const ds_multirate *mr, ds_multirate_stats *st)
 {
     *st = mr->st;
+    st->rejected = ds_integrator_rejected(mr->core_in);
+    for (int i = 0; i < mr->cfg.ncyl; i++)
+        st->rejected += ds_integrator_rejected(mr->cyl[i].in);
     double evals = (double)mr->core.rhs_evals;
     for (int i = 0; i < mr->cfg.ncyl; i++)
         evals += (double)mr->cyl[i].sys.rhs_evals;
@@ -713,6 +723,19 @@ int ds_multirate_advance(ds_multirate *mr, double theta_end, double t_end, ds_er
                            "interrupted at crank angle %.3f deg, time %.9g s: the state is "
                            "that of the last accepted step",
                            y[DS_SYS_THETA] * 180.0 / M_PI, y[DS_SYS_TIME]);
+        if (mr->eval_limit > 0 || mr->deadline > 0) {
+            ds_multirate_stats st;
+            ds_multirate_get_stats(mr, &st);
+            const double evals = (double)mr->cfg.sys->rhs_evals + st.evals;
+            const int out_of_evals = mr->eval_limit > 0 && evals >= mr->eval_limit;
+            if (out_of_evals || (mr->deadline > 0 && ds_monotonic_seconds() >= mr->deadline))
+                return ds_fail(err, DS_ERR_BUDGET,
+                               "the call's %s ran out at crank angle %.3f deg, time %.9g s: "
+                               "the state is that of the last accepted step and the next "
+                               "call goes on",
+                               out_of_evals ? "evaluation budget" : "time budget",
+                               y[DS_SYS_THETA] * 180.0 / M_PI, y[DS_SYS_TIME]);
+        }
         int handled, time_done;
         double fallback_to;
         int rc = macro_step(mr, theta_end, t_end, &handled, &time_done, &fallback_to, err);

@@ -42,6 +42,12 @@ void ds_multirate_free(ds_multirate *mr);
 /* As ds_integrator_advance() on the coupled integrator. */
 int ds_multirate_advance(ds_multirate *mr, double theta_end, double t_end, ds_error *err);
 
+/* The call's budget: before each macro step, DS_ERR_BUDGET once the
+ * whole-engine evaluations (the coupled integrator's and the multirate
+ * equivalents) reach eval_limit (0: none) or the monotonic clock reaches
+ * deadline [s] (0: none). */
+void ds_multirate_set_budget(ds_multirate *mr, double eval_limit, double deadline);
+
 /* Drops every sub-integrator's stepper history (inputs changed between calls). */
 void ds_multirate_reset(ds_multirate *mr);
 
@@ -51,7 +57,7 @@ void ds_multirate_reset(ds_multirate *mr);
  * the coupled integrator took instead. */
 typedef struct ds_multirate_stats {
     double evals;
-    long steps, events, macro, repeated, coupled;
+    long steps, events, macro, repeated, coupled, rejected;
 } ds_multirate_stats;
 void ds_multirate_get_stats(const ds_multirate *mr, ds_multirate_stats *st);
 

@@ -20,7 +20,8 @@ from .enums import (CycleQuantity, CylinderValue, EngineCycle, EngineValue, Heat
                     TurboValue, WastegatePort, WastegateValue)
 from .errors import (CallbackError, DieselSimError, InvalidArgumentError, LibraryNotFoundError,
                      NotConvergedError, OutOfMemoryError, OverspeedError, SimulationError,
-                     StallError, StateError, SurgeError, InterruptError, IOFailedError, UnknownNameError,
+                     StallError, StateError, SurgeError, InterruptError, IOFailedError, BudgetError,
+                     UnknownNameError,
                      VersionError)
 
 __version__ = "%d.%d.%d" % REQUIRED_VERSION
@@ -37,7 +38,7 @@ __all__ = [
     "DieselSimError", "LibraryNotFoundError", "InvalidArgumentError", "UnknownNameError",
     "VersionError", "OutOfMemoryError", "StateError", "SimulationError", "NotConvergedError",
     "StallError", "OverspeedError", "SurgeError", "InterruptError", "IOFailedError",
-    "CallbackError",
+    "BudgetError", "CallbackError",
 ]
 
 

@@ -235,6 +235,7 @@ _FUNCTIONS: Dict[str, Tuple[Any, List[Any]]] = {
     "ds_engine_restore_state": (c_int, [_vp, _vp, c_size_t]),
     "ds_engine_start": (c_int, [_vp, _d]),
     "ds_engine_stop": (c_int, [_vp]),
+    "ds_engine_set_call_budget": (c_int, [_vp, _d, _d]),
     "ds_engine_interrupt": (c_int, [_vp]),
     "ds_engine_advance_time": (c_int, [_vp, _d]),
     "ds_engine_advance_angle": (c_int, [_vp, _d]),

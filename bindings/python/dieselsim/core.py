@@ -1103,6 +1103,14 @@ class Engine(_Handle):
         changed again; values need a new start()."""
         self._check(lib().ds_engine_stop(self._h()))
 
+    def set_call_budget(self, max_evals: float = 0.0, max_seconds: float = 0.0) -> None:
+        """Budget per advance call: ``max_evals`` derivative evaluations
+        (whole-engine equivalents) and ``max_seconds`` [s] of wall time, 0
+        for none; a call that runs out raises BudgetError with the state of
+        its last accepted step kept, and the next call goes on."""
+        self._check(lib().ds_engine_set_call_budget(self._h(), _real(max_evals, "max_evals"),
+                                                    _real(max_seconds, "max_seconds")))
+
     def interrupt(self) -> None:
         """Make a running advance_time()/advance_angle() (in another thread)
         raise InterruptError at its next step; safe to call from any thread

@@ -33,6 +33,7 @@ class Status(IntEnum):
     ERR_SURGE = -14
     ERR_INTERRUPTED = -15
     ERR_IO = -16
+    ERR_BUDGET = -17
 
 
 class LogLevel(IntEnum):
@@ -240,3 +241,7 @@ class SolverStat(IntEnum):
     MULTIRATE_STEPS = 3
     MULTIRATE_REPEATS = 4
     MULTIRATE_COUPLED = 5
+    REJECTED = 6
+    CALL_EVALS = 7
+    CALL_STEPS = 8
+    CALL_REJECTED = 9

@@ -13,6 +13,7 @@ __all__ = [
     "DieselSimError", "LibraryNotFoundError", "InvalidArgumentError", "UnknownNameError",
     "VersionError", "OutOfMemoryError", "StateError", "SimulationError", "NotConvergedError",
     "StallError", "OverspeedError", "SurgeError", "InterruptError", "IOFailedError",
+    "BudgetError",
     "CallbackError", "error_for_status",
 ]
 
@@ -101,6 +102,12 @@ class InterruptError(SimulationError):
     default_status = Status.ERR_INTERRUPTED
 
 
+class BudgetError(SimulationError):
+    """The call's budget (Engine.set_call_budget) ran out (DS_ERR_BUDGET); the
+    state of the last accepted step stays readable and the next advance goes on."""
+    default_status = Status.ERR_BUDGET
+
+
 class IOFailedError(DieselSimError):
     """A file could not be written (DS_ERR_IO), e.g. the CSV recorder's."""
     default_status = Status.ERR_IO
@@ -129,6 +136,7 @@ _BY_STATUS: Dict[Union[Status, int], Type[DieselSimError]] = {
     Status.ERR_SURGE: SurgeError,
     Status.ERR_INTERRUPTED: InterruptError,
     Status.ERR_IO: IOFailedError,
+    Status.ERR_BUDGET: BudgetError,
 }
 
 

@@ -223,6 +223,23 @@ class TestBadArguments(unittest.TestCase):
         self.assertIsInstance(cm.exception, ds.SimulationError)
         self.assertEqual(cm.exception.status, ds.Status.ERR_STALL)
 
+    def test_a_budgeted_call_raises_and_the_next_goes_on(self):
+        rig = build_engine(fuel=60e-6, load=0.0)
+        rig.eng.start(1200.0)
+        rig.eng.set_call_budget(max_evals=20)
+        with self.assertRaises(ds.BudgetError) as cm:
+            rig.eng.advance_time(0.1)
+        self.assertEqual(cm.exception.status, ds.Status.ERR_BUDGET)
+        self.assertIsInstance(cm.exception, ds.SimulationError)
+        t = rig.eng.value(ds.EngineValue.TIME)
+        self.assertTrue(0.0 < t < 0.1)
+        self.assertGreaterEqual(rig.eng.solver_stat(ds.SolverStat.CALL_EVALS), 20)
+        rig.eng.set_call_budget()
+        rig.eng.advance_time(0.1 - t)
+        self.assertAlmostEqual(rig.eng.value(ds.EngineValue.TIME), 0.1, places=12)
+        with self.assertRaises(ds.InvalidArgumentError):
+            rig.eng.set_call_budget(max_evals=-1)
+
     def test_starter_turns_the_engine_from_rest(self):
         rig = build_engine(fuel=0.0, load=0.0)
         rig.dt.set_starter([0.0, 400.0], [1200.0, 0.0])

@@ -5,8 +5,10 @@
  *
  * Engine: six DDC Series 60 cylinders (ds_cylinder_options_init()), firing
  * order 1-5-3-6-2-4, manifolds prescribed at the rated full-load state of
- * ddc_series60.h (there is no turbocharger model yet, so the boost does not
- * fall at low speed and low-speed torque is high).
+ * ddc_series60.h.  The library's turbocharger is left out to keep the host's
+ * side short (examples/air_path.c wires one), so here the boost does not
+ * fall at low speed and low-speed torque is high; with prescribed manifolds
+ * each cylinder runs on its own steps (docs/architecture.md).
  *
  * Vehicle: mass M, tire rolling radius r, gearbox ratio G_gb (five gears),
  * final drive G_fd, driveline efficiency eta.  Road load at the wheels:
@@ -30,13 +32,20 @@
  * the clutch closes and the truck again turns with the crankshaft (the small
  * remaining mismatch is taken up at once, as a synchronizer would).
  *
- * Driver (the library has no governor yet): a proportional controller on
- * vehicle speed, fuel = full-load fuel x clamp(KP_V (v_set - v), 0, 1).
+ * Driver, on the host's side: a proportional controller on vehicle speed,
+ * fuel = full-load fuel x clamp(KP_V (v_set - v), 0, 1) (the library's
+ * governor holds an engine speed; a driver holds the road speed).
+ *
+ * The host reads the engine's step means after each call: the mean brake
+ * torque over the 1 ms it asked for (energy-consistent: times the mean
+ * speed and the step it is the shaft work of the call), where the
+ * instantaneous torque would be aliased by the firing pulses.
  *
  * Usage: vehicle_cosim [SECONDS] (default 30).  Prints, every 0.5 s, time,
- * gear, clutch, vehicle speed, engine speed, fuel command and the mean brake
- * torque of the last complete engine cycle.  A proportional controller
- * leaves a speed offset: the truck settles a little below V_SET. */
+ * gear, clutch, vehicle speed, engine speed, fuel command, the mean brake
+ * torque over the last call and over the last complete engine cycle, and
+ * the brake work since the start.  A proportional controller leaves a
+ * speed offset: the truck settles a little below V_SET. */
 #include <dieselsim/dieselsim.h>
 
 #include <math.h>
@@ -169,11 +178,13 @@ int main(int argc, char **argv)
     const double rad_per_rpm = acos(-1.0) / 30.0;
     double shift_began = 0.0;
     long steps = (long)(seconds / STEP + 0.5);
-    printf("%7s %4s %6s %8s %9s %8s %9s\n", "t_s", "gear", "clutch", "v_kmh", "engine_rpm",
-           "fuel_mg", "brake_Nm");
+    printf("%7s %4s %6s %8s %9s %8s %9s %9s %9s\n", "t_s", "gear", "clutch", "v_kmh",
+           "engine_rpm", "fuel_mg", "step_Nm", "cycle_Nm", "work_kJ");
     for (long k = 0; k <= steps; k++) {
-        double t = k * STEP, rpm, brake = NAN;
+        double t = k * STEP, rpm, brake = NAN, step_torque, work;
         ds_engine_value(eng, DS_EV_SPEED, &rpm);
+        ds_engine_value(eng, DS_EV_STEP_BRAKE_TORQUE, &step_torque); /* over the last call */
+        ds_engine_value(eng, DS_EV_WORK_TOTAL, &work);
         ds_engine_cycle_value(eng, DS_EC_BRAKE_TORQUE, &brake); /* none before the first */
         double omega = rpm * rad_per_rpm;
         double v = veh.clutch_closed ? omega * TIRE_RADIUS / overall_ratio(&veh) : veh.v;
@@ -201,8 +212,9 @@ int main(int argc, char **argv)
             }
         }
         if (k % PRINT_EVERY == 0)
-            printf("%7.2f %4d %6s %8.2f %9.1f %8.1f %9.1f\n", t, veh.gear + 1,
-                   veh.clutch_closed ? "closed" : "open", 3.6 * v, rpm, fuel * 1e6, brake);
+            printf("%7.2f %4d %6s %8.2f %9.1f %8.1f %9.1f %9.1f %9.1f\n", t, veh.gear + 1,
+                   veh.clutch_closed ? "closed" : "open", 3.6 * v, rpm, fuel * 1e6, step_torque,
+                   brake, work * 1e-3);
         if (k == steps)
             break;
         ds_engine_set_fuel(eng, fuel);

@@ -44,18 +44,45 @@ static inline double ds_step_angle(const ds_step *st, double x)
                  : st->angle_b;
 }
 
+/* Cubic Hermite weights at x on a step [x_a, x_b]: the interpolated value
+ * is w[0] y_a + w[1] dy_a + w[2] y_b + w[3] dy_b, its d/dx the same sum
+ * with d (NULL: not wanted).  A step of zero length gives its end.  Every
+ * interpolant of a step (dense output, roots, peaks, trajectories) is
+ * built from these. */
+static inline void ds_hermite_weights(double x_a, double x_b, double x, double w[4],
+                                      double d[4])
+{
+    const double h = x_b - x_a;
+    const double u = h > 0 ? (x - x_a) / h : 1.0;
+    w[0] = (1 + 2 * u) * (1 - u) * (1 - u);
+    w[1] = u * (1 - u) * (1 - u) * h;
+    w[2] = u * u * (3 - 2 * u);
+    w[3] = u * u * (u - 1) * h;
+    if (d != NULL) {
+        d[0] = h > 0 ? 6 * u * (u - 1) / h : 0.0;
+        d[1] = (1 - u) * (1 - 3 * u);
+        d[2] = -d[0];
+        d[3] = u * (3 * u - 2);
+    }
+}
+
+/* The weighted sum of one value's ends (ds_hermite_weights). */
+static inline double ds_hermite_sum(const double w[4], double y_a, double dy_a, double y_b,
+                                    double dy_b)
+{
+    return w[0] * y_a + w[1] * dy_a + w[2] * y_b + w[3] * dy_b;
+}
+
 /* Cubic Hermite interpolation of n values between (y_a, dy_a) at x_a and
  * (y_b, dy_b) at x_b, at x. */
 static inline void ds_hermite(double x_a, double x_b, const double *y_a, const double *dy_a,
                               const double *y_b, const double *dy_b, int n, double x,
                               double *out)
 {
-    const double h = x_b - x_a;
-    const double u = h > 0 ? (x - x_a) / h : 1.0;
-    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
-    const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+    double w[4];
+    ds_hermite_weights(x_a, x_b, x, w, NULL);
     for (int i = 0; i < n; i++)
-        out[i] = h00 * y_a[i] + h10 * h * dy_a[i] + h01 * y_b[i] + h11 * h * dy_b[i];
+        out[i] = ds_hermite_sum(w, y_a[i], dy_a[i], y_b[i], dy_b[i]);
 }
 
 /* The interpolated slice (n states) at x in [x_a, x_b]. */

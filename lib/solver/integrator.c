@@ -538,20 +538,17 @@ static void promote_end_derivative(ds_integrator *in)
     in->dy_a_valid = 1;
 }
 
-/* Cubic Hermite interpolant of the last step at x: state and derivative. */
+/* Cubic Hermite interpolant of the last step at x: state and derivative
+ * (dy NULL: not wanted). */
 static void dense(const ds_integrator *in, double x, double *y, double *dy)
 {
-    const int n = in->sys->n;
-    ds_hermite(in->x_a, in->x, in->y_a, in->dy_a, in->y, in->dy_b, n, x, y);
-    const double h = in->x - in->x_a;
-    const double u = h > 0 ? (x - in->x_a) / h : 1.0;
-    if (dy == NULL)
-        return;
-    /* d/dx of the basis */
-    const double d00 = 6 * u * (u - 1) / h, d10 = (1 - u) * (1 - 3 * u);
-    const double d01 = -d00, d11 = u * (3 * u - 2);
-    for (int i = 0; i < n; i++)
-        dy[i] = d00 * in->y_a[i] + d10 * in->dy_a[i] + d01 * in->y[i] + d11 * in->dy_b[i];
+    double w[4], d[4];
+    ds_hermite_weights(in->x_a, in->x, x, w, dy != NULL ? d : NULL);
+    for (int i = 0; i < in->sys->n; i++) {
+        y[i] = ds_hermite_sum(w, in->y_a[i], in->dy_a[i], in->y[i], in->dy_b[i]);
+        if (dy != NULL)
+            dy[i] = ds_hermite_sum(d, in->y_a[i], in->dy_a[i], in->y[i], in->dy_b[i]);
+    }
 }
 
 void ds_integrator_set_state(ds_integrator *in, double x, const double *y, double h,
@@ -634,11 +631,9 @@ static double unit_root(ds_integrator *in, unit_fn f, void *ctx, double f_lo, do
 /* One state (k) of the last step's interpolant at x. */
 static double dense1(const ds_integrator *in, double x, int k)
 {
-    const double h = in->x - in->x_a;
-    const double u = h > 0 ? (x - in->x_a) / h : 1.0;
-    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
-    const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-    return h00 * in->y_a[k] + h10 * h * in->dy_a[k] + h01 * in->y[k] + h11 * h * in->dy_b[k];
+    double w[4];
+    ds_hermite_weights(in->x_a, in->x, x, w, NULL);
+    return ds_hermite_sum(w, in->y_a[k], in->dy_a[k], in->y[k], in->dy_b[k]);
 }
 
 /* A level of one state on the step: state k minus level. */

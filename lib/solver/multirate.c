@@ -89,17 +89,12 @@ static void traj_eval_range(const traj *t, double x, int k0, int k1, double *y, 
 {
     const double *s = traj_find(t, x);
     const int n = t->n;
-    const double xa = s[0], xb = s[1], h = xb - xa;
-    double u = h > 0 ? (x - xa) / h : 1.0;
-    u = u < 0 ? 0 : u > 1 ? 1 : u;
-    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
-    const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-    const double d00 = h > 0 ? 6 * u * (u - 1) / h : 0.0, d10 = (1 - u) * (1 - 3 * u);
-    const double d11 = u * (3 * u - 2);
+    double w[4], dw[4];
+    ds_hermite_weights(s[0], s[1], fmin(fmax(x, s[0]), s[1]), w, dw);
     const double *ya = s + 2, *da = s + 2 + n, *yb = s + 2 + 2 * n, *db = s + 2 + 3 * n;
     for (int k = k0; k < k1; k++) {
-        y[k - k0] = h00 * ya[k] + h10 * h * da[k] + h01 * yb[k] + h11 * h * db[k];
-        d[k - k0] = h > 0 ? d00 * ya[k] + d10 * da[k] - d00 * yb[k] + d11 * db[k] : db[k];
+        y[k - k0] = ds_hermite_sum(w, ya[k], da[k], yb[k], db[k]);
+        d[k - k0] = ds_hermite_sum(dw, ya[k], da[k], yb[k], db[k]);
     }
 }
 
@@ -174,13 +169,10 @@ static int history_at(const ds_cs_history *h, double theta, double *w, double *d
             hi = mid;
     }
     const int a = ds_cs_history_index(h, lo), b = ds_cs_history_index(h, hi);
-    const double xa = h->x[a], hh = h->x[b] - xa, u = hh > 0 ? (theta - xa) / hh : 1.0;
-    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
-    const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-    const double d00 = hh > 0 ? 6 * u * (u - 1) / hh : 0, d10 = (1 - u) * (1 - 3 * u);
-    const double d11 = u * (3 * u - 2);
-    *w = h00 * h->w[a] + h10 * hh * h->dw[a] + h01 * h->w[b] + h11 * hh * h->dw[b];
-    *dw = d00 * h->w[a] + d10 * h->dw[a] - d00 * h->w[b] + d11 * h->dw[b];
+    double hw[4], hd[4];
+    ds_hermite_weights(h->x[a], h->x[b], theta, hw, hd);
+    *w = ds_hermite_sum(hw, h->w[a], h->dw[a], h->w[b], h->dw[b]);
+    *dw = ds_hermite_sum(hd, h->w[a], h->dw[a], h->w[b], h->dw[b]);
     return 1;
 }
 
@@ -203,15 +195,11 @@ static double predicted_from(const ds_multirate *mr, double theta, double *dw, i
     while (i < mr->np - 2 && theta > mr->px[i + 1])
         i++;
     *hint = i;
-    const double xa = mr->px[i], hh = mr->px[i + 1] - xa;
-    double u = hh > 0 ? (theta - xa) / hh : 1.0;
-    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
-    const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-    const double d00 = hh > 0 ? 6 * u * (u - 1) / hh : 0, d10 = (1 - u) * (1 - 3 * u);
-    const double d11 = u * (3 * u - 2);
+    double w[4], d[4];
+    ds_hermite_weights(mr->px[i], mr->px[i + 1], theta, w, d);
     const double wa = mr->pw[i], wb = mr->pw[i + 1], da = mr->pdw[i], db = mr->pdw[i + 1];
-    *dw = d00 * wa + d10 * da - d00 * wb + d11 * db;
-    return h00 * wa + h10 * hh * da + h01 * wb + h11 * hh * db;
+    *dw = ds_hermite_sum(d, wa, da, wb, db);
+    return ds_hermite_sum(w, wa, da, wb, db);
 }
 
 static double predicted(const ds_multirate *mr, double theta, double *dw)

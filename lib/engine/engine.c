@@ -1083,42 +1083,43 @@ static uint64_t snapshot_checksum(const unsigned char *b, size_t size)
     return fnv(h, b + at + sizeof zero, size - at - sizeof zero);
 }
 
-/* Walks the discrete data of every component: with copy 0 it only
- * measures, with 1 it saves into buf, with -1 it restores from buf. */
+typedef struct snapshot_walk {
+    unsigned char *buf;
+    int copy;
+    size_t off;
+    uint64_t *shape; /* NULL: not wanted */
+} snapshot_walk;
+
+/* One step of walk_data: each entry's kind and slice size and each
+ * region's size go into the shape, each region is copied. */
+static void walk_region(void *user, const ds_system_entry *entry, int region, void *ptr,
+                        size_t size)
+{
+    snapshot_walk *w = user;
+    if (w->shape != NULL && region < 0) {
+        *w->shape = fnv(*w->shape, entry->ops->kind, strlen(entry->ops->kind));
+        *w->shape = fnv(*w->shape, &entry->size, sizeof entry->size);
+        return;
+    }
+    if (w->shape != NULL)
+        *w->shape = fnv(*w->shape, &size, sizeof size);
+    w->off = ds_data_copy(w->buf, w->off, ptr, size, w->copy);
+}
+
+/* Walks the discrete data of every component and of the multirate
+ * integrators: with copy 0 it only measures, with 1 it saves into buf, with
+ * -1 it restores from buf. */
 static size_t walk_data(const ds_engine *e, unsigned char *buf, int copy, uint64_t *shape)
 {
-    size_t off = 0;
-    for (int c = 0; c < e->sys.count; c++) {
-        const ds_system_entry *en = &e->sys.entries[c];
-        if (shape != NULL) {
-            *shape = fnv(*shape, en->ops->kind, strlen(en->ops->kind));
-            *shape = fnv(*shape, &en->size, sizeof en->size);
-        }
-        void *ptr;
-        size_t sz;
-        for (int i = 0; en->ops->data != NULL && en->ops->data(en->self, i, &ptr, &sz); i++) {
-            if (copy > 0)
-                memcpy(buf + off, ptr, sz);
-            else if (copy < 0)
-                memcpy(ptr, buf + off, sz);
-            if (shape != NULL)
-                *shape = fnv(*shape, &sz, sizeof sz);
-            off += sz;
-        }
-    }
+    snapshot_walk w = {buf, copy, 0, shape};
+    ds_system_each_data(&e->sys, walk_region, &w);
     if (e->mr != NULL) { /* the multirate integrators' step guesses */
         void *ptr;
         size_t sz;
         ds_multirate_data(e->mr, &ptr, &sz);
-        if (copy > 0)
-            memcpy(buf + off, ptr, sz);
-        else if (copy < 0)
-            memcpy(ptr, buf + off, sz);
-        if (shape != NULL)
-            *shape = fnv(*shape, &sz, sizeof sz);
-        off += sz;
+        walk_region(&w, NULL, 0, ptr, sz);
     }
-    return off;
+    return w.off;
 }
 
 static size_t snapshot_size(const ds_engine *e, uint64_t *shape)

@@ -117,22 +117,47 @@ void ds_system_signals(const ds_system *sys, double x, const double *y, ds_signa
     s->fired = NULL;
 }
 
-size_t ds_system_walk_data(const ds_system *sys, unsigned char *buf, int copy)
+void ds_system_each_data(const ds_system *sys, ds_data_fn fn, void *user)
 {
-    size_t off = 0;
     for (int c = 0; c < sys->count; c++) {
         const ds_system_entry *en = &sys->entries[c];
+        fn(user, en, -1, NULL, 0);
         void *ptr;
         size_t sz;
-        for (int i = 0; en->ops->data != NULL && en->ops->data(en->self, i, &ptr, &sz); i++) {
-            if (copy > 0)
-                memcpy(buf + off, ptr, sz);
-            else if (copy < 0)
-                memcpy(ptr, buf + off, sz);
-            off += sz;
-        }
+        for (int i = 0; en->ops->data != NULL && en->ops->data(en->self, i, &ptr, &sz); i++)
+            fn(user, en, i, ptr, sz);
     }
-    return off;
+}
+
+size_t ds_data_copy(unsigned char *buf, size_t off, void *ptr, size_t size, int copy)
+{
+    if (copy > 0)
+        memcpy(buf + off, ptr, size);
+    else if (copy < 0)
+        memcpy(ptr, buf + off, size);
+    return off + size;
+}
+
+typedef struct data_walk {
+    unsigned char *buf;
+    int copy;
+    size_t off;
+} data_walk;
+
+static void walk_region(void *user, const ds_system_entry *entry, int region, void *ptr,
+                        size_t size)
+{
+    data_walk *w = user;
+    (void)entry;
+    if (region >= 0)
+        w->off = ds_data_copy(w->buf, w->off, ptr, size, w->copy);
+}
+
+size_t ds_system_walk_data(const ds_system *sys, unsigned char *buf, int copy)
+{
+    data_walk w = {buf, copy, 0};
+    ds_system_each_data(sys, walk_region, &w);
+    return w.off;
 }
 
 int ds_system_rhs(ds_system *sys, double x, const double *y, double *dy)

@@ -73,8 +73,19 @@ void ds_system_signals(const ds_system *sys, double x, const double *y, ds_signa
  * ds_system_describe_failure. */
 int ds_system_check_finite(ds_system *sys, const double *dy);
 
-/* Bytes of every entry's discrete data (ops->data regions), and copying
- * them to (copy > 0) or from (copy < 0) buf; returns the size. */
+/* Visits every entry's discrete data (its ops->data regions) in order:
+ * fn(user, entry, -1, NULL, 0) as each entry begins, then
+ * fn(user, entry, i, ptr, size) for its region i. */
+typedef void (*ds_data_fn)(void *user, const ds_system_entry *entry, int region, void *ptr,
+                           size_t size);
+void ds_system_each_data(const ds_system *sys, ds_data_fn fn, void *user);
+
+/* Copies a region of size bytes to (copy > 0) or from (copy < 0) buf + off,
+ * or only measures it (copy 0); returns off + size. */
+size_t ds_data_copy(unsigned char *buf, size_t off, void *ptr, size_t size, int copy);
+
+/* Bytes of every entry's discrete data, and copying them to (copy > 0) or
+ * from (copy < 0) buf; returns the size. */
 size_t ds_system_walk_data(const ds_system *sys, unsigned char *buf, int copy);
 
 /* The derivative function: 0, DS_RHS_RETRY or DS_RHS_FATAL. */

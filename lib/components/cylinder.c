@@ -40,12 +40,13 @@ typedef struct cyl_cycle {
     int injected; /* start of injection passed with fuel */
     int ignited;
     int index;
-    double fuel;    /* latched fuel mass [kg] */
-    double t_soi;   /* time at start of injection [s] */
-    double t_start; /* time at cycle start [s] */
-    double soc;     /* local angle at start of combustion [rad] */
-    double tau;     /* ignition delay [s] */
-    double t90;     /* normalised time of 90% burned */
+    double fuel;     /* latched fuel mass [kg] */
+    double t_soi;    /* time at start of injection [s] */
+    double t_start;  /* time at cycle start [s] */
+    double soc;      /* local angle at start of combustion [rad] */
+    double tau;      /* ignition delay [s] */
+    double t90;      /* normalised time of 90% burned */
+    double premixed; /* the premixed burn's span after ignition [rad] (op_step_limit) */
     double phi;
     ds_watson watson;
     int ivc_seen;
@@ -637,25 +638,27 @@ static int op_handle_event(void *self, const ds_signals *s, double *y)
         q->tau = s->time - q->t_soi;
         ds_watson_init(&q->watson, &c->watson_c, q->phi, q->tau, s->omega * 30.0 / M_PI);
         q->t90 = watson_time_of(&q->watson, 0.9);
+        q->premixed = q->watson.beta > 0.0
+                          ? pow(q->watson.k2, -1.0 / q->watson.k1) * q->watson.duration
+                          : 0.0;
     }
     return ds_ok(&c->err);
 }
 
 /* Right after ignition the premixed burn releases its share within about
  * K2^(-1/K1) of the normalised duration (where 1 - t^K1 raised to K2
- * falls away): the first steps of the burn are held to that time scale,
- * so the stepper does not first try a compression-sized step across the
- * spike and throw it away. */
+ * falls away; computed once at ignition): the first steps of the burn are
+ * held to that time scale, so the stepper does not first try a
+ * compression-sized step across the spike and throw it away. */
 static double op_step_limit(const void *self, const ds_signals *s, const double *y)
 {
     const ds_cylinder *c = self;
     const cyl_cycle *q = &c->cyc;
     (void)y;
-    if (!q->ignited || !(q->watson.beta > 0.0))
+    if (!q->ignited || !(q->premixed > 0.0))
         return INFINITY;
-    const double tp = pow(q->watson.k2, -1.0 / q->watson.k1) * q->watson.duration;
     const double since = wrap(s->theta + c->phase) - q->soc;
-    return since >= 0.0 && since < tp ? tp : INFINITY;
+    return since >= 0.0 && since < q->premixed ? q->premixed : INFINITY;
 }
 
 static double op_state_event(const void *self, const ds_signals *s, const double *y)

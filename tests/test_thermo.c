@@ -260,6 +260,38 @@ START_TEST(test_continuity_1000)
 }
 END_TEST
 
+/* The dissociation correction is C1 across its table's nodes: cv and
+ * du/dp just below and just above a T node and a ln p node agree (a
+ * trilinear interpolant's gradient jumps there by up to a few per cent of
+ * cv), and at a node the interpolant is the tabulated value. */
+START_TEST(test_table_is_c1)
+{
+    const double F = 0.8 * ds_thermo_stoich_far();
+    const double p_node = exp(DS_DISS_LNP0 + 8 * DS_DISS_DLNP); /* about 12 bar */
+    for (double T = 1500.0; T <= 3000.0; T += 250.0) {          /* every one a node */
+        ds_gas_props lo, hi;
+        ds_thermo_props(T - 1e-6, 40e5, F, 1, &lo);
+        ds_thermo_props(T + 1e-6, 40e5, F, 1, &hi);
+        ck_assert_msg(fabs(lo.cv - hi.cv) < 1e-6 * lo.cv, "cv jumps at %g K: %.9g, %.9g", T,
+                      lo.cv, hi.cv);
+        ds_thermo_props(T, p_node * (1 - 1e-9), F, 1, &lo);
+        ds_thermo_props(T, p_node * (1 + 1e-9), F, 1, &hi);
+        ck_assert_msg(fabs(lo.du_dp - hi.du_dp) < 1e-6 * fabs(lo.du_dp) + 1e-15,
+                      "du/dp jumps at %g Pa, %g K: %.9g, %.9g", p_node, T, lo.du_dp, hi.du_dp);
+    }
+    /* at a node of all three axes the correction is the table's */
+    const int i = 20, j = 8, k = DS_DISS_K1; /* 2000 K, about 12 bar, phi = 1 */
+    ds_gas_props fr, tb;
+    const double T = DS_DISS_T0 + i * DS_DISS_DT, pn = exp(DS_DISS_LNP0 + j * DS_DISS_DLNP);
+    ds_thermo_props(T, pn, ds_thermo_stoich_far(), 0, &fr);
+    ds_thermo_props(T, pn, ds_thermo_stoich_far(), 1, &tb);
+    ck_assert_double_eq_tol(tb.u - fr.u, ds_dissoc_table[i][j][k][0],
+                            1e-9 * fabs(ds_dissoc_table[i][j][k][0]));
+    ck_assert_double_eq_tol(tb.R - fr.R, ds_dissoc_table[i][j][k][1],
+                            1e-9 * fabs(ds_dissoc_table[i][j][k][1]));
+}
+END_TEST
+
 /* Table (blended) correction vs direct equilibrium at off-grid points. */
 START_TEST(test_table_vs_equilibrium)
 {
@@ -300,6 +332,7 @@ int main(void)
         {"equilibrium_stoich_2500", test_equilibrium_stoich_2500},
         {"continuity_1000", test_continuity_1000},
         {"table_vs_equilibrium", test_table_vs_equilibrium},
+        {"table_is_c1", test_table_is_c1},
     };
     return testing_run(
         testing_suite("thermo", cases, sizeof cases / sizeof cases[0], 0, NULL, NULL));

@@ -134,6 +134,39 @@ START_TEST(ignitions_and_time_targets_in_one_step_are_handled_in_order)
 }
 END_TEST
 
+/* The DDC Series 60 cylinder alone at the Table 1 point: prescribed
+ * manifolds at the rated full-load state, full-load fuel. */
+typedef struct table1 {
+    ds_context *ctx;
+    ds_manifold *im, *em;
+    ds_cylinder *c;
+} table1;
+
+static void table1_open(table1 *t)
+{
+    ck_assert_int_eq(ds_context_new(&t->ctx), DS_OK);
+    ck_assert_int_eq(ds_manifold_new(&t->im, t->ctx, DS_MANIFOLD_PRESCRIBED, DDC60_BOOST_PA,
+                                     DDC60_INTAKE_T, 0.0),
+                     DS_OK);
+    ck_assert_int_eq(ds_manifold_new(&t->em, t->ctx, DS_MANIFOLD_PRESCRIBED, DDC60_EXHAUST_PA,
+                                     DDC60_EXHAUST_T, DDC60_EXHAUST_FAR),
+                     DS_OK);
+    ds_cylinder_options o;
+    ds_cylinder_options_init(&o, sizeof o);
+    ck_assert_int_eq(ds_cylinder_new(&t->c, t->ctx, &o), DS_OK);
+    ds_cylinder_connect(t->c, DS_PORT_INTAKE, t->im);
+    ds_cylinder_connect(t->c, DS_PORT_EXHAUST, t->em);
+    ck_assert_int_eq(ds_cylinder_set_fuel(t->c, DDC60_FULL_LOAD_FUEL_MG * 1e-6), DS_OK);
+}
+
+static void table1_close(table1 *t)
+{
+    ds_cylinder_free(t->c);
+    ds_manifold_free(t->im);
+    ds_manifold_free(t->em);
+    ds_context_free(t->ctx);
+}
+
 /* A long step (30 deg allowed) at a loose tolerance: the peak comes from
  * the interpolant, not from the step ends (on main before this change one
  * step ran 354.9 -> 381.1 deg and the peak came out 18 % low). */
@@ -141,19 +174,9 @@ START_TEST(peak_pressure_is_found_between_step_ends)
 {
     double ref = 0, loose = 0;
     for (int k = 0; k < 2; k++) {
-        ds_context *ctx;
-        ds_context_new(&ctx);
-        ds_manifold *im, *em;
-        ds_manifold_new(&im, ctx, DS_MANIFOLD_PRESCRIBED, DDC60_BOOST_PA, DDC60_INTAKE_T, 0.0);
-        ds_manifold_new(&em, ctx, DS_MANIFOLD_PRESCRIBED, DDC60_EXHAUST_PA, DDC60_EXHAUST_T,
-                        DDC60_EXHAUST_FAR);
-        ds_cylinder_options o;
-        ds_cylinder_options_init(&o, sizeof o);
-        ds_cylinder *c;
-        ds_cylinder_new(&c, ctx, &o);
-        ds_cylinder_connect(c, DS_PORT_INTAKE, im);
-        ds_cylinder_connect(c, DS_PORT_EXHAUST, em);
-        ds_cylinder_set_fuel(c, DDC60_FULL_LOAD_FUEL_MG * 1e-6);
+        table1 t;
+        table1_open(&t);
+        ds_cylinder *c = t.c;
         ds_run_options ro;
         ds_run_options_init(&ro, sizeof ro);
         ro.stepper = k == 0 ? "rk8pd" : "rkck";
@@ -164,10 +187,7 @@ START_TEST(peak_pressure_is_found_between_step_ends)
         ck_assert_msg(rc == DS_OK || rc == DS_ERR_NOT_CONVERGED, "%s",
                       ds_cylinder_last_error(c));
         ds_cylinder_cycle_value(c, DS_CYCLE_PEAK_PRESSURE, k == 0 ? &ref : &loose);
-        ds_cylinder_free(c);
-        ds_manifold_free(im);
-        ds_manifold_free(em);
-        ds_context_free(ctx);
+        table1_close(&t);
     }
     ck_assert_msg(fabs(loose / ref - 1) < 2e-3, "peak %.6g vs reference %.6g (%+.3f %%)", loose,
                   ref, 100 * (loose / ref - 1));
@@ -243,19 +263,9 @@ END_TEST
 enum { CONV_PEAK_P, CONV_PEAK_T, CONV_IMEP, CONV_BSFC, CONV_VOL_EFF, CONV_COUNT };
 static void table1_cycle(const char *stepper, double tol, double hmax, double out[CONV_COUNT])
 {
-    ds_context *ctx;
-    ck_assert_int_eq(ds_context_new(&ctx), DS_OK);
-    ds_manifold *im, *em;
-    ds_manifold_new(&im, ctx, DS_MANIFOLD_PRESCRIBED, DDC60_BOOST_PA, DDC60_INTAKE_T, 0.0);
-    ds_manifold_new(&em, ctx, DS_MANIFOLD_PRESCRIBED, DDC60_EXHAUST_PA, DDC60_EXHAUST_T,
-                    DDC60_EXHAUST_FAR);
-    ds_cylinder_options o;
-    ds_cylinder_options_init(&o, sizeof o);
-    ds_cylinder *c;
-    ck_assert_int_eq(ds_cylinder_new(&c, ctx, &o), DS_OK);
-    ds_cylinder_connect(c, DS_PORT_INTAKE, im);
-    ds_cylinder_connect(c, DS_PORT_EXHAUST, em);
-    ds_cylinder_set_fuel(c, DDC60_FULL_LOAD_FUEL_MG * 1e-6);
+    table1 t;
+    table1_open(&t);
+    ds_cylinder *c = t.c;
     ds_run_options ro;
     ds_run_options_init(&ro, sizeof ro);
     ro.stepper = stepper;
@@ -270,10 +280,7 @@ static void table1_cycle(const char *stepper, double tol, double hmax, double ou
                                  DS_CYCLE_VOLUMETRIC_EFFICIENCY};
     for (int i = 0; i < CONV_COUNT; i++)
         ck_assert_int_eq(ds_cylinder_cycle_value(c, ids[i], &out[i]), DS_OK);
-    ds_cylinder_free(c);
-    ds_manifold_free(im);
-    ds_manifold_free(em);
-    ds_context_free(ctx);
+    table1_close(&t);
 }
 
 /* Every cycle result's error against rk8pd at 1e-12 falls as the

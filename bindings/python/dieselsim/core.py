@@ -829,6 +829,14 @@ _ENGINE_COLUMNS: Dict[EngineValue, Tuple[str, float]] = {
     EngineValue.LOAD_TORQUE: ("load_torque_Nm", 1.0),
     EngineValue.FUEL: ("fuel_mg", 1e6),
     EngineValue.CYCLE: ("cycle", 1.0),
+    EngineValue.STARTER_TORQUE: ("starter_torque_Nm", 1.0),
+    EngineValue.MOTION: ("motion", 1.0),
+    EngineValue.STEP_BRAKE_TORQUE: ("step_brake_torque_Nm", 1.0),
+    EngineValue.STEP_SPEED: ("step_speed_rpm", 1.0),
+    EngineValue.STEP_FUEL: ("step_fuel_mg", 1e6),
+    EngineValue.STEP_WORK: ("step_work_J", 1.0),
+    EngineValue.WORK_TOTAL: ("work_total_J", 1.0),
+    EngineValue.FUEL_TOTAL: ("fuel_total_mg", 1e6),
 }
 # Per cylinder N: prefix + N + suffix.
 _CYLINDER_COLUMNS: Dict[CylinderValue, Tuple[str, str, float]] = {

@@ -223,6 +223,18 @@ class TestBadArguments(unittest.TestCase):
         self.assertIsInstance(cm.exception, ds.SimulationError)
         self.assertEqual(cm.exception.status, ds.Status.ERR_STALL)
 
+    def test_every_engine_value_can_be_recorded(self):
+        rig = build_engine(fuel=60e-6, load=0.0)
+        samples = rig.eng.record_samples(10.0, values=list(ds.EngineValue))
+        rig.eng.start(1200.0)
+        rig.eng.advance_time(0.02)
+        self.assertEqual(len(samples.columns), len(ds.EngineValue))
+        self.assertIn("work_total_J", samples.columns)
+        work = samples.column("work_total_J")
+        self.assertGreater(len(work), 1)
+        self.assertTrue(all(math.isfinite(w) for w in work))
+        self.assertNotEqual(work[-1], work[0])  # the brake work moves as the engine turns
+
     def test_a_budgeted_call_raises_and_the_next_goes_on(self):
         rig = build_engine(fuel=60e-6, load=0.0)
         rig.eng.start(1200.0)

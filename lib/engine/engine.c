@@ -733,16 +733,10 @@ static int multirate_applies(const ds_engine *e)
 static double speed_period(const ds_engine *e)
 {
     const double cycle = 4.0 * M_PI, even = cycle / e->n;
+    int seen[MAX_CYLINDERS] = {0}; /* every firing slot taken once */
     for (int i = 0; i < e->n; i++) {
-        double k = fmod(e->delay[i], cycle) / even;
-        if (fabs(k - round(k)) > 1e-9)
-            return cycle;
-    }
-    /* every firing slot taken once */
-    int seen[MAX_CYLINDERS] = {0};
-    for (int i = 0; i < e->n; i++) {
-        int k = (int)lround(fmod(e->delay[i], cycle) / even) % e->n;
-        if (seen[k]++)
+        const double k = fmod(e->delay[i], cycle) / even;
+        if (fabs(k - round(k)) > 1e-9 || seen[(int)lround(k) % e->n]++)
             return cycle;
     }
     return even;

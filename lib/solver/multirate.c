@@ -127,8 +127,8 @@ enum { PREDICT_PERIODIC, PREDICT_CORE };
 
 struct ds_multirate {
     ds_multirate_config cfg;
-    sub cyl[64];
-    proxy prox[64];
+    sub cyl[DS_MULTIRATE_MAX_CYLINDERS];
+    proxy prox[DS_MULTIRATE_MAX_CYLINDERS];
     ds_system core;
     ds_integrator *core_in;
     traj core_tr;    /* the core's steps in this pass */
@@ -145,7 +145,7 @@ struct ds_multirate {
     size_t data_size;
     double *y, *dy; /* assembled state */
     struct {
-        double h[65]; /* step guesses: cylinders, core */
+        double h[DS_MULTIRATE_MAX_CYLINDERS + 1]; /* step guesses: cylinders, core */
     } guesses;
     ds_multirate_stats st;
     double eval_limit, deadline; /* ds_multirate_set_budget() */
@@ -394,8 +394,11 @@ static const ds_component_ops proxy_ops = {
 int ds_multirate_new(ds_multirate **out, const ds_multirate_config *cfg, ds_error *err)
 {
     *out = NULL;
+    if (cfg->ncyl < 1 || cfg->ncyl > DS_MULTIRATE_MAX_CYLINDERS)
+        return ds_fail(err, DS_ERR_INVALID, "multirate: %d cylinders is outside 1..%d",
+                       cfg->ncyl, DS_MULTIRATE_MAX_CYLINDERS);
     ds_multirate *mr = calloc(1, sizeof *mr);
-    if (mr == NULL || cfg->ncyl > 64)
+    if (mr == NULL)
         goto nomem;
     mr->cfg = *cfg;
     const ds_system *sys = cfg->sys;

@@ -23,6 +23,9 @@
 
 typedef struct ds_multirate ds_multirate;
 
+/* Cylinders a multirate driver takes (the engine's own limit). */
+#define DS_MULTIRATE_MAX_CYLINDERS 64
+
 typedef struct ds_multirate_config {
     ds_system *sys;         /* the engine's system: ncyl cylinders first, the crankshaft last */
     ds_integrator *coupled; /* its integrator, which holds the state */

@@ -1090,9 +1090,11 @@ static void walk_region(void *user, const ds_system_entry *entry, int region, vo
                         size_t size)
 {
     snapshot_walk *w = user;
-    if (w->shape != NULL && region < 0) {
-        *w->shape = fnv(*w->shape, entry->ops->kind, strlen(entry->ops->kind));
-        *w->shape = fnv(*w->shape, &entry->size, sizeof entry->size);
+    if (region < 0) { /* an entry begins: no data to copy */
+        if (w->shape != NULL) {
+            *w->shape = fnv(*w->shape, entry->ops->kind, strlen(entry->ops->kind));
+            *w->shape = fnv(*w->shape, &entry->size, sizeof entry->size);
+        }
         return;
     }
     if (w->shape != NULL)
